@@ -1,0 +1,42 @@
+# ftncfm front door. `make demo` and `make test` each do all set-up on a fresh Debian 12 machine.
+# Build settings can be overridden: make test JOBS=1 BUILD_DIR=build_x DEVEL_DIR=devel_x PACKAGES="a;b"
+SHELL := /bin/bash
+JOBS ?= 2
+BUILD_DIR ?= build
+DEVEL_DIR ?= devel
+BUILD_TYPE ?= Release
+# Empty builds every package; a ;-list builds only those (and what they need must be in it).
+PACKAGES ?=
+export PYENV_VERSION := system
+export ROS_BUILD_DIR := $(CURDIR)/$(BUILD_DIR)
+export ROS_DEVEL_DIR := $(CURDIR)/$(DEVEL_DIR)
+export OMP_WAIT_POLICY ?= PASSIVE
+
+CATKIN_ARGS = --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(CURDIR)/$(DEVEL_DIR) \
+  -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES='$(PACKAGES)' -j$(JOBS)
+
+.PHONY: setup build demo test bench lint format clean
+setup:
+	@bash scripts/setup.sh
+
+build: setup
+	@bash scripts/with-ros.sh catkin_make $(CATKIN_ARGS)
+
+demo: build
+	@bash scripts/with-ros.sh bash scripts/demo.sh
+
+test: build
+	@bash scripts/with-ros.sh bash scripts/run-tests.sh $(BUILD_DIR) $(CATKIN_ARGS)
+
+bench: build
+	@bash scripts/with-ros.sh bash scripts/bench.sh
+
+lint: setup
+	@bash scripts/with-ros.sh catkin_lint -W1 --strict src
+
+format:
+	@find src -name '*.cpp' -o -name '*.h' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD_DIR) $(DEVEL_DIR)

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Runs a command with Debian's python3 first on PATH (ROS tools need it, a pyenv shim breaks them)
+# and, once the workspace is built, inside its devel space.
+set -eo pipefail
+export PYENV_VERSION=system
+export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
+devel="${ROS_DEVEL_DIR:-$(pwd)/devel}"
+if [ -f "$devel/setup.bash" ]; then
+  # shellcheck disable=SC1091
+  source "$devel/setup.bash"
+fi
+exec "$@"

@@ -1,0 +1,53 @@
+// The sample schema every stage shares: d = (V, L, S, A) with a stable id (SPEC, Data).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ftncfm {
+
+// Stable identity of a sample from ingest to coreset.
+struct SampleId {
+  std::string bag;        // bag file basename; "synthetic" for coreset samples
+  uint32_t episode = 0;   // episode index within the bag
+  uint32_t step = 0;      // action step within the episode
+
+  std::string str() const;                       // "bag/episode/step"
+  static SampleId parse(const std::string& text);  // inverse of str(); throws on bad input
+  bool operator==(const SampleId& o) const {
+    return bag == o.bag && episode == o.episode && step == o.step;
+  }
+  bool operator<(const SampleId& o) const;
+};
+
+// An 8-bit RGB image, rows top to bottom, pixels interleaved (the layout of sensor_msgs/Image rgb8).
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgb;  // size width * height * 3
+
+  bool empty() const { return rgb.empty(); }
+  uint8_t* pixel(int x, int y) { return &rgb[(static_cast<size_t>(y) * width + x) * 3]; }
+  const uint8_t* pixel(int x, int y) const {
+    return &rgb[(static_cast<size_t>(y) * width + x) * 3];
+  }
+};
+
+// What a policy sees at one step.
+struct Observation {
+  Image image;               // camera image V
+  std::string instruction;   // language instruction L
+  std::vector<float> state;  // proprioceptive state S (joint positions, gripper)
+};
+
+// One demonstration step.
+struct Sample {
+  SampleId id;
+  std::string task;            // task class (instruction template)
+  Observation obs;
+  std::vector<float> action;   // commanded action A at this step
+  bool rebuildable = false;    // the episode's scene spec is known, so the simulator can rebuild it
+};
+
+}  // namespace ftncfm

@@ -1,0 +1,13 @@
+cmake_minimum_required(VERSION 3.16)
+project(ftncfm_msgs)
+
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs actionlib_msgs)
+
+add_message_files(FILES
+  SampleId.msg FeatureVector.msg FeatureChunk.msg InfluenceRecord.msg InfluenceRecordArray.msg
+  Progress.msg PipelineStatus.msg TrainingProgress.msg)
+add_service_files(FILES RenderCounterexample.srv ListTasks.srv)
+add_action_files(FILES ScoreInfluence.action Distill.action RecordDemos.action)
+generate_messages(DEPENDENCIES std_msgs sensor_msgs actionlib_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs sensor_msgs actionlib_msgs)
