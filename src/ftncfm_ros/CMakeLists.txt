@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.16)
+project(ftncfm_ros)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Werror)
+
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs roscpp actionlib sensor_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ftncfm_ros
+  CATKIN_DEPENDS ftncfm_core ftncfm_msgs roscpp actionlib sensor_msgs)
+
+add_library(ftncfm_ros src/conversions.cpp src/status_publisher.cpp)
+target_include_directories(ftncfm_ros PUBLIC include)
+target_include_directories(ftncfm_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(ftncfm_ros ${catkin_LIBRARIES})
+add_dependencies(ftncfm_ros ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS ftncfm_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_conversions test/test_conversions.cpp)
+  target_link_libraries(test_conversions ftncfm_ros gtest_main)
+endif()
