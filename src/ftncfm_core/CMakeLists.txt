@@ -12,7 +12,7 @@ catkin_package(
   LIBRARIES ftncfm_core)
 
 # ROS-free and Torch-free: the schema and interfaces every package includes.
-add_library(ftncfm_core src/sample.cpp)
+add_library(ftncfm_core src/sample.cpp src/dataset_cache.cpp)
 target_include_directories(ftncfm_core PUBLIC include)
 
 install(TARGETS ftncfm_core
@@ -24,4 +24,6 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sample test/test_sample.cpp)
   target_link_libraries(test_sample ftncfm_core gtest_main)
+  catkin_add_gtest(test_dataset_cache test/test_dataset_cache.cpp)
+  target_link_libraries(test_dataset_cache ftncfm_core gtest_main)
 endif()
