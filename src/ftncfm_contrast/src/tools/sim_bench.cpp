@@ -1,0 +1,85 @@
+// sim_bench: throughput of the simulator on one thread at the default resolution.
+//   frames_per_second: control steps per second, each = step (50 physics steps) + render.
+//   episodes_per_second: expert episodes (simulate + render every step), cycling over the tasks.
+// Median of several runs. Usage: sim_bench [--out docs/results/sim_bench.json] [--runs 5]
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "ftncfm_contrast/evaluation.h"
+#include "ftncfm_contrast/expert_policy.h"
+#include "ftncfm_contrast/random_policy.h"
+#include "ftncfm_contrast/task_registry.h"
+
+using namespace ftncfm::sim;
+
+namespace {
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string out = "docs/results/sim_bench.json";
+  int runs = 5;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--out")
+      out = argv[i + 1];
+    else if (a == "--runs")
+      runs = std::stoi(argv[i + 1]);
+  }
+  try {
+    RenderOptions render;  // the default resolution
+    SimEnv env(makeScene("pick_ball_into_bowl", 0), render);
+    std::vector<double> fps, eps;
+    for (int r = 0; r < runs; ++r) {
+      RandomPolicy policy(r);
+      env.reset();
+      const int frames = 300;
+      auto t0 = std::chrono::steady_clock::now();
+      for (int f = 0; f < frames; ++f) {
+        const auto obs = env.observe();
+        env.step(policy.act(obs));
+        if (f % 60 == 59) env.reset();
+      }
+      fps.push_back(frames / seconds(t0));
+      const std::vector<std::string> tasks = taskNames();
+      t0 = std::chrono::steady_clock::now();
+      for (size_t t = 0; t < tasks.size(); ++t) {
+        env.rebuild(makeScene(tasks[t], 100 + r), false);
+        ExpertPolicy expert(&env);
+        runEpisode(env, expert);
+      }
+      eps.push_back(tasks.size() / seconds(t0));
+      std::cerr << "run " << r << ": " << fps.back() << " frames/s, " << eps.back()
+                << " episodes/s\n";
+    }
+    nlohmann::json j = {{"resolution", {render.width, render.height}},
+                        {"frames_per_second", median(fps)},
+                        {"episodes_per_second", median(eps)},
+                        {"runs", runs},
+                        {"backend", env.renderBackend()},
+                        {"threads", 1},
+                        {"frames_per_second_runs", fps},
+                        {"episodes_per_second_runs", eps}};
+    std::ofstream f(out);
+    if (!f) throw std::runtime_error("cannot write " + out);
+    f << j.dump(2) << "\n";
+    std::cout << j.dump(2) << std::endl;
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "sim_bench: " << e.what() << std::endl;
+    return 2;
+  }
+}
