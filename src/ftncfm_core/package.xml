@@ -7,5 +7,8 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- Models and training (ftncfm_models): LibTorch from Debian's libtorch-dev. -->
+  <depend>libtorch-dev</depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
   <test_depend>rosunit</test_depend>
 </package>

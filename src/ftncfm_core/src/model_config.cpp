@@ -1,0 +1,46 @@
+#include "ftncfm_core/model_config.h"
+
+#include <stdexcept>
+
+namespace ftncfm {
+namespace {
+
+void requirePositive(int value, const char* field) {
+  if (value <= 0) {
+    throw std::invalid_argument(std::string("ModelConfig.") + field + " must be positive, got " +
+                                std::to_string(value));
+  }
+}
+
+}  // namespace
+
+void ModelConfig::validate() const {
+  if (image_encoder != "cnn_patches" && image_encoder != "cnn_keypoints") {
+    throw std::invalid_argument("ModelConfig.image_encoder '" + image_encoder +
+                                "' is not one of cnn_patches, cnn_keypoints");
+  }
+  requirePositive(image_width, "image_width");
+  requirePositive(image_height, "image_height");
+  if (cnn_channels.empty()) throw std::invalid_argument("ModelConfig.cnn_channels is empty");
+  for (int c : cnn_channels) requirePositive(c, "cnn_channels[]");
+  // Each stride-2 conv halves the map (rounding up); at least one cell must remain.
+  if (image_encoder == "cnn_keypoints") requirePositive(keypoints, "keypoints");
+  requirePositive(d_model, "d_model");
+  requirePositive(heads, "heads");
+  if (d_model % heads != 0) {
+    throw std::invalid_argument("ModelConfig.d_model (" + std::to_string(d_model) +
+                                ") must be divisible by heads (" + std::to_string(heads) + ")");
+  }
+  requirePositive(layers, "layers");
+  requirePositive(feedforward, "feedforward");
+  if (dropout < 0.0 || dropout >= 1.0) {
+    throw std::invalid_argument("ModelConfig.dropout must be in [0, 1)");
+  }
+  requirePositive(max_instruction_tokens, "max_instruction_tokens");
+  requirePositive(action_hidden, "action_hidden");
+  if (state_dim < 0) throw std::invalid_argument("ModelConfig.state_dim must not be negative");
+  requirePositive(action_dim, "action_dim");
+  if (vocabulary_size < 2) throw std::invalid_argument("ModelConfig.vocabulary_size must be >= 2");
+}
+
+}  // namespace ftncfm

@@ -1,0 +1,158 @@
+// Trains a policy (or, with --budget-steps / --guide-of, a guide model) on a data set cache and
+// writes a self-contained checkpoint. ROS-free; see --help.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/training.h"
+
+namespace {
+
+constexpr char kUsage[] = R"(usage: ftncfm_train --data CACHE --out CHECKPOINT [options]
+  --data FILE             data set cache (saveDatasetCache); trains on its train split,
+                          validates on its validation split
+  --out FILE              policy checkpoint to write
+  --result FILE           JSON summary (steps, seconds, stop reason, losses)
+  --state FILE            training state for exact resume, written every --checkpoint-every steps
+  --checkpoint-every N    (default 0: only at the end)
+  --resume FILE           continue exactly from a training state
+  --threads N             torch threads (default 1)
+  --seed N                (default 1)
+  --lr X --weight-decay X --batch N            AdamW (defaults 1e-4, 1e-2, 256)
+  --max-steps N --eval-every N --patience N --min-improvement X   convergence rule
+  --budget-steps N        train exactly N steps
+  --guide-of N            guide model: train exactly guide-fraction x N steps (N = the standard
+  --guide-fraction X        budget's step count; default fraction 0.10)
+  --augment-shift N       random image shifts of up to N pixels (default 0)
+  --log-every N
+  --image-encoder cnn_patches|cnn_keypoints  --image-size N  --cnn-channels 16,32,32
+  --no-coordinate-channels  --keypoints N  --d-model N  --heads N  --layers N
+  --feedforward N  --dropout X  --max-tokens N  --action-hidden N
+)";
+
+std::vector<int> intList(const std::string& text) {
+  std::vector<int> values;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) values.push_back(std::stoi(item));
+  return values;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ftncfm::TrainingConfig config;
+  std::string data_path, out_path, result_path;
+  int64_t guide_of = 0;
+  double guide_fraction = 0.10;
+  auto& m = config.model;
+  const std::map<std::string, std::function<void(const std::string&)>> options = {
+      {"--data", [&](const std::string& v) { data_path = v; }},
+      {"--out", [&](const std::string& v) { out_path = v; }},
+      {"--result", [&](const std::string& v) { result_path = v; }},
+      {"--state", [&](const std::string& v) { config.checkpoint_path = v; }},
+      {"--checkpoint-every",
+       [&](const std::string& v) { config.checkpoint_every = std::stoll(v); }},
+      {"--resume", [&](const std::string& v) { config.resume_from = v; }},
+      {"--threads", [&](const std::string& v) { config.threads = std::stoi(v); }},
+      {"--seed", [&](const std::string& v) { config.seed = std::stoull(v); }},
+      {"--lr", [&](const std::string& v) { config.learning_rate = std::stod(v); }},
+      {"--weight-decay", [&](const std::string& v) { config.weight_decay = std::stod(v); }},
+      {"--batch", [&](const std::string& v) { config.batch_size = std::stoi(v); }},
+      {"--max-steps", [&](const std::string& v) { config.max_steps = std::stoll(v); }},
+      {"--eval-every", [&](const std::string& v) { config.eval_every = std::stoll(v); }},
+      {"--patience", [&](const std::string& v) { config.patience = std::stoi(v); }},
+      {"--min-improvement",
+       [&](const std::string& v) { config.min_relative_improvement = std::stod(v); }},
+      {"--budget-steps", [&](const std::string& v) { config.budget_steps = std::stoll(v); }},
+      {"--guide-of", [&](const std::string& v) { guide_of = std::stoll(v); }},
+      {"--guide-fraction", [&](const std::string& v) { guide_fraction = std::stod(v); }},
+      {"--augment-shift",
+       [&](const std::string& v) { config.augment_shift_pixels = std::stoi(v); }},
+      {"--log-every", [&](const std::string& v) { config.log_every = std::stoll(v); }},
+      {"--image-encoder", [&](const std::string& v) { m.image_encoder = v; }},
+      {"--image-size",
+       [&](const std::string& v) { m.image_width = m.image_height = std::stoi(v); }},
+      {"--cnn-channels", [&](const std::string& v) { m.cnn_channels = intList(v); }},
+      {"--keypoints", [&](const std::string& v) { m.keypoints = std::stoi(v); }},
+      {"--d-model", [&](const std::string& v) { m.d_model = std::stoi(v); }},
+      {"--heads", [&](const std::string& v) { m.heads = std::stoi(v); }},
+      {"--layers", [&](const std::string& v) { m.layers = std::stoi(v); }},
+      {"--feedforward", [&](const std::string& v) { m.feedforward = std::stoi(v); }},
+      {"--dropout", [&](const std::string& v) { m.dropout = std::stod(v); }},
+      {"--max-tokens", [&](const std::string& v) { m.max_instruction_tokens = std::stoi(v); }},
+      {"--action-hidden", [&](const std::string& v) { m.action_hidden = std::stoi(v); }},
+  };
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--help" || arg == "-h") {
+        std::fputs(kUsage, stdout);
+        return 0;
+      }
+      if (arg == "--no-coordinate-channels") {
+        m.coordinate_channels = false;
+        continue;
+      }
+      const auto option = options.find(arg);
+      if (option == options.end()) throw std::invalid_argument("unknown option " + arg);
+      if (i + 1 >= argc) throw std::invalid_argument("option " + arg + " needs a value");
+      try {
+        option->second(argv[++i]);
+      } catch (const std::logic_error&) {
+        throw std::invalid_argument("option " + arg + ": bad value '" + argv[i] + "'");
+      }
+    }
+    if (data_path.empty() || out_path.empty()) {
+      throw std::invalid_argument("--data and --out are required");
+    }
+    if (guide_of > 0) config.budget_steps = ftncfm::guideBudgetSteps(guide_of, guide_fraction);
+    config.validate();
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "ftncfm_train: %s\n%s", error.what(), kUsage);
+    return 2;
+  }
+
+  try {
+    ftncfm::DatasetCacheInfo info;
+    const ftncfm::Dataset data = ftncfm::loadDatasetCache(data_path, &info);
+    std::printf("ftncfm_train: %zu samples (%zu train, %zu validation) from %s (id %s)\n",
+                data.samples.size(), data.train_indices.size(), data.validation_indices.size(),
+                data_path.c_str(), info.id.c_str());
+    const auto result = ftncfm::train(data, config);
+    result.model.save(out_path);
+    std::printf("ftncfm_train: %lld steps in %.1f s (%s), best val %.5f, final val %.5f -> %s\n",
+                static_cast<long long>(result.steps), result.seconds, result.stop_reason.c_str(),
+                result.best_val_loss, result.final_val_loss, out_path.c_str());
+    if (!result_path.empty()) {
+      nlohmann::json summary = {{"dataset", data_path},
+                                {"dataset_id", info.id},
+                                {"checkpoint", out_path},
+                                {"steps", result.steps},
+                                {"seconds", result.seconds},
+                                {"stop_reason", result.stop_reason},
+                                {"best_val_loss", result.best_val_loss},
+                                {"final_val_loss", result.final_val_loss},
+                                {"parameter_count", result.model.parameterCount()},
+                                {"threads", config.threads},
+                                {"seed", config.seed},
+                                {"budget_steps", config.budget_steps},
+                                {"max_steps", config.max_steps}};
+      const std::filesystem::path path(result_path);
+      if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+      std::ofstream(result_path) << summary.dump(2) << "\n";
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "ftncfm_train: %s\n", error.what());
+    return 1;
+  }
+  return 0;
+}
