@@ -128,8 +128,9 @@ EvaluationReport evaluate(const std::string& policy_name, const PolicyFactory& f
     s.success_rate = s.episodes ? static_cast<double>(successes) / s.episodes : 0.0;
     s.mean_steps = s.episodes ? steps / s.episodes : 0.0;
     report.total_wall_s += s.wall_s;
-    report.mean_success_rate += s.success_rate / tasks.size();
+    report.mean_success_rate += s.success_rate;
   }
+  if (!tasks.empty()) report.mean_success_rate /= static_cast<double>(tasks.size());
   return report;
 }
 

@@ -4,6 +4,7 @@
 // Median of several runs. Usage: sim_bench [--out docs/results/sim_bench.json] [--runs 5]
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 
@@ -39,6 +40,8 @@ int main(int argc, char** argv) {
     else if (a == "--runs")
       runs = std::stoi(argv[i + 1]);
   }
+  // One thread: Mesa's llvmpipe would otherwise rasterize on every core.
+  setenv("LP_NUM_THREADS", "1", 0);
   try {
     RenderOptions render;  // the default resolution
     SimEnv env(makeScene("pick_ball_into_bowl", 0), render);
@@ -71,6 +74,7 @@ int main(int argc, char** argv) {
                         {"runs", runs},
                         {"backend", env.renderBackend()},
                         {"threads", 1},
+                        {"lp_num_threads", std::getenv("LP_NUM_THREADS")},
                         {"frames_per_second_runs", fps},
                         {"episodes_per_second_runs", eps}};
     std::ofstream f(out);
