@@ -1,0 +1,46 @@
+// Per-sample directional derivatives g_i^T u of the loss (Score_base with u = s_val, plain gradient
+// dot products with u = g_test), batched, in chunks aligned to a global grid so that sharded
+// scoring reproduces single-process scoring bit for bit.
+#pragma once
+
+#include <ATen/core/Tensor.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "ftncfm_influence/regression_problem.h"
+
+namespace ftncfm::influence {
+
+struct ScoringOptions {
+  // Samples per batched directional derivative. Chunk c of a list holds positions
+  // [c * chunk_size, (c + 1) * chunk_size): a shard that starts on a chunk boundary computes every
+  // chunk with the same batch layout as the whole list does, hence bitwise identical scores.
+  int64_t chunk_size = 256;
+};
+
+// g_i^T direction for every sample in indices (order kept), with g_i = grad_theta L_i and
+// L_i = (1/k)||f_i - y_i||^2: computed as (2/k) (f_i - y_i)^T (J_i direction), where J_i direction
+// comes from one double-backward pass per chunk (no per-sample gradients).
+std::vector<double> directional_derivatives(const RegressionProblem& problem,
+                                            const at::Tensor& direction,
+                                            const std::vector<int64_t>& indices,
+                                            const ScoringOptions& options = {});
+
+// Stage 2's plain dot products g_test^T g_i, g_test the mean loss gradient over test_indices.
+std::vector<double> gradient_dot_products(const RegressionProblem& problem,
+                                          const std::vector<int64_t>& test_indices,
+                                          const std::vector<int64_t>& sample_indices,
+                                          const ScoringOptions& options = {});
+
+// [begin, end) positions of one shard of a list of n samples.
+struct Shard {
+  int64_t begin = 0;
+  int64_t end = 0;
+};
+
+// Splits n samples into at most n_shards contiguous shards of whole chunks (balanced by chunk
+// count), so directional_derivatives on each shard's sub-list agrees bitwise with the whole list.
+std::vector<Shard> plan_shards(int64_t n, int64_t n_shards, int64_t chunk_size);
+
+}  // namespace ftncfm::influence

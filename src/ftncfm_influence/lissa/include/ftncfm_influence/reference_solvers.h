@@ -1,0 +1,36 @@
+// Slow, explicit references the fast path is validated against: the dense Hessian and per-sample
+// gradients of a small model, and conjugate gradient on Hessian-vector products.
+#pragma once
+
+#include <ATen/core/Tensor.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "ftncfm_influence/hessian_vector.h"
+#include "ftncfm_influence/regression_problem.h"
+
+namespace ftncfm::influence {
+
+// Dense [P, P] Hessian of the objective on indices, built without hessian_vector_product:
+// Gauss-Newton from the explicit per-output Jacobian rows, exact from gradient-of-gradient rows.
+at::Tensor explicit_hessian(const RegressionProblem& problem, const std::vector<int64_t>& indices,
+                            HessianKind kind);
+
+// [n, P] per-sample loss gradients, each sample on its own.
+at::Tensor per_sample_gradients(const RegressionProblem& problem,
+                                const std::vector<int64_t>& indices);
+
+struct ConjugateGradientResult {
+  at::Tensor solution;
+  int64_t iterations = 0;
+  double relative_residual = 0.0;  // ||b - A x|| / ||b||
+};
+
+// Solves (H + damping I) x = b with H on indices (full batch); H must be PSD after damping.
+ConjugateGradientResult conjugate_gradient(const RegressionProblem& problem,
+                                           const std::vector<int64_t>& indices, const at::Tensor& b,
+                                           HessianKind kind, double damping, int64_t max_iterations,
+                                           double tolerance);
+
+}  // namespace ftncfm::influence

@@ -1,0 +1,192 @@
+#include "ftncfm_influence/lissa.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "torch_lite.h"
+
+namespace ftncfm::influence {
+namespace {
+
+constexpr double kRoundoffFloor = 1e3;                        // x machine epsilon x ||h_j||
+constexpr uint64_t kPowerSeedOffset = 0x9E3779B97F4A7C15ULL;  // decorrelates the two seed uses
+
+void check_params(const LissaParams& p) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("LissaParams." + what); };
+  if (p.depth <= 0) fail("depth must be > 0");
+  if (!(p.damping >= 0.0 && p.damping < 1.0)) fail("damping must be in [0, 1)");
+  if (p.minibatch_size <= 0) fail("minibatch_size must be > 0");
+  if (p.repeats <= 0) fail("repeats must be > 0");
+  if (!(p.scale >= 0.0) || !std::isfinite(p.scale)) fail("scale must be >= 0 (0 = auto)");
+  if (!(p.scale_margin > 1.0)) fail("scale_margin must be > 1 (the scale must exceed lambda_max)");
+  if (p.power_iterations <= 0) fail("power_iterations must be > 0");
+  if (p.power_batch_size <= 0) fail("power_batch_size must be > 0");
+  if (!(p.indefinite_margin >= 1.0)) fail("indefinite_margin must be >= 1");
+  if (!(p.divergence_factor > 1.0)) fail("divergence_factor must be > 1");
+  if (p.divergence_patience <= 0) fail("divergence_patience must be > 0");
+}
+
+// k distinct elements of pool (all of it, in order, when k >= its size): a partial Fisher-Yates
+// shuffle, so the draw depends only on the seed stream.
+std::vector<int64_t> draw_minibatch(std::vector<int64_t>& pool, int64_t k, std::mt19937_64& rng) {
+  const auto n = static_cast<int64_t>(pool.size());
+  if (k >= n) return pool;
+  for (int64_t i = 0; i < k; ++i) {
+    std::uniform_int_distribution<int64_t> pick(i, n - 1);
+    std::swap(pool[static_cast<size_t>(i)], pool[static_cast<size_t>(pick(rng))]);
+  }
+  return std::vector<int64_t>(pool.begin(), pool.begin() + k);
+}
+
+std::vector<int64_t> training_pool(const RegressionProblem& problem,
+                                   const std::vector<int64_t>& train_indices) {
+  auto pool = train_indices.empty() ? all_indices(problem.size) : train_indices;
+  for (auto i : pool) {
+    if (i < 0 || i >= problem.size) {
+      throw std::invalid_argument("lissa: train index " + std::to_string(i) + " outside [0, " +
+                                  std::to_string(problem.size) + ")");
+    }
+  }
+  return pool;
+}
+
+std::string describe(const LissaResult& r) {
+  std::ostringstream s;
+  s << "scale s=" << r.scale << ", damping d=" << r.damping
+    << ", effective damping d*s=" << r.effective_damping << ", lambda_max~" << r.lambda_max;
+  return s.str();
+}
+
+}  // namespace
+
+LissaResult resolve_lissa_scale(const RegressionProblem& problem,
+                                const std::vector<int64_t>& train_indices,
+                                const LissaParams& params) {
+  validate_problem(problem);
+  check_params(params);
+  LissaResult r;
+  r.lambda_max = r.lambda_min = std::numeric_limits<double>::quiet_NaN();
+  r.damping = params.damping;
+  const bool exact = params.hessian == HessianKind::kExact;
+  const bool need_max = params.scale == 0.0;
+  const bool need_min = exact && params.raise_damping_for_indefinite;
+  if (need_max || need_min) {
+    auto pool = training_pool(problem, train_indices);
+    std::mt19937_64 rng(params.seed ^ kPowerSeedOffset);
+    auto probe = index_tensor(draw_minibatch(pool, params.power_batch_size, rng));
+    const uint64_t seed = params.seed ^ kPowerSeedOffset;
+    if (exact) {
+      auto spectrum =
+          estimate_spectrum(problem, probe, params.hessian, params.power_iterations, seed);
+      r.lambda_max = spectrum.lambda_max;
+      r.lambda_min = spectrum.lambda_min;
+    } else {
+      r.lambda_max =
+          power_iteration(problem, probe, params.hessian, params.power_iterations, seed).eigenvalue;
+    }
+  }
+  if (need_max) {
+    if (!(r.lambda_max > 0.0)) {
+      throw std::invalid_argument(
+          "lissa: estimated lambda_max(H) = " + std::to_string(r.lambda_max) +
+          " is not positive: the Hessian vanishes on the probe batch; give "
+          "LissaParams.scale explicitly");
+    }
+    r.scale = params.scale_margin * r.lambda_max;
+  } else {
+    r.scale = params.scale;
+  }
+  if (need_min && r.lambda_min < 0.0) {
+    // The recursion's iteration matrix has eigenvalues 1 - d - lambda/s: it converges only while
+    // lambda + d s > 0 for every lambda of H.
+    const double required = params.indefinite_margin * -r.lambda_min;
+    if (r.damping * r.scale < required) {
+      r.damping = required / r.scale;
+      if (r.damping >= 1.0) {
+        throw std::invalid_argument(
+            "lissa: exact Hessian has lambda_min~" + std::to_string(r.lambda_min) +
+            "; the damping it needs (d*s >= " + std::to_string(required) +
+            ") is >= s: increase LissaParams.scale or use the Gauss-Newton Hessian");
+      }
+    }
+  }
+  r.effective_damping = r.damping * r.scale;
+  return r;
+}
+
+LissaResult lissa_inverse_hvp(const RegressionProblem& problem, const at::Tensor& v,
+                              const std::vector<int64_t>& train_indices,
+                              const LissaParams& params) {
+  const auto start = std::chrono::steady_clock::now();
+  validate_problem(problem);
+  if (!v.defined() || v.dim() != 1 || v.numel() != parameter_count(problem)) {
+    throw std::invalid_argument("lissa: v must be a flat vector of " +
+                                std::to_string(parameter_count(problem)) + " entries");
+  }
+  if (!at::isfinite(v).all().item<bool>()) {
+    throw NonFiniteError(
+        "lissa: the input vector v (g_val) contains NaN/Inf: check the model outputs and the "
+        "targets "
+        "of the validation samples");
+  }
+  LissaResult r = resolve_lissa_scale(problem, train_indices, params);
+  auto pool = training_pool(problem, train_indices);
+  std::mt19937_64 rng(params.seed);
+  const auto vd = v.detach();
+  at::Tensor sum;
+  const double keep = 1.0 - r.damping;
+  const double epsilon = vd.scalar_type() == at::kDouble ? 2.2e-16 : 1.2e-7;
+  for (int64_t rep = 0; rep < params.repeats; ++rep) {
+    at::Tensor h = vd.clone();
+    std::vector<double> residuals;
+    residuals.reserve(static_cast<size_t>(params.depth));
+    double running_min = std::numeric_limits<double>::infinity();
+    int64_t growing = 0;
+    for (int64_t j = 1; j <= params.depth; ++j) {
+      auto batch = index_tensor(draw_minibatch(pool, params.minibatch_size, rng));
+      // Every product is detached: no graph survives a step.
+      auto next =
+          vd + keep * h - hessian_vector_product(problem, batch, h, params.hessian) / r.scale;
+      const double residual = (next - h).norm().item<double>();
+      residuals.push_back(residual);
+      if (!std::isfinite(residual) || !at::isfinite(next).all().item<bool>()) {
+        r.residuals.push_back(residuals);
+        throw NonFiniteError("lissa: NaN/Inf at step " + std::to_string(j) + " of repeat " +
+                             std::to_string(rep) + " (" + describe(r) +
+                             "); if the data is finite, the recursion overflowed: increase the "
+                             "scale s or the damping d");
+      }
+      // Residuals at round-off level (a converged recursion) jitter by orders of magnitude: they
+      // are not growth, so the running minimum is floored there.
+      const double roundoff = kRoundoffFloor * epsilon * next.norm().item<double>();
+      const double reference = std::max(running_min, roundoff);
+      growing = residual > params.divergence_factor * reference ? growing + 1 : 0;
+      running_min = std::min(running_min, residual);
+      if (growing >= params.divergence_patience) {
+        r.residuals.push_back(residuals);
+        std::ostringstream msg;
+        msg << "lissa diverged at step " << j << " of repeat " << rep
+            << ": residual ||h_j - h_j-1|| = " << residual << " exceeded "
+            << params.divergence_factor << " x its running minimum " << running_min << " for "
+            << params.divergence_patience << " consecutive steps (" << describe(r)
+            << "). Increase the scale s (it must exceed lambda_max of the "
+            << "minibatch Hessian) or the damping d (d*s must exceed |lambda_min| for an "
+            << "indefinite Hessian)";
+        throw DivergenceError(msg.str());
+      }
+      h = next;
+    }
+    r.residuals.push_back(std::move(residuals));
+    sum = sum.defined() ? sum + h : h;
+  }
+  r.solution = sum / (r.scale * static_cast<double>(params.repeats));
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace ftncfm::influence
