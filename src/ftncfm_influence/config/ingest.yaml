@@ -1,0 +1,47 @@
+# ingest_node parameters (private namespace). Every IngestParams field, with unit and default.
+# The same names work on the command line: ftncfm_ingest -o CACHE --NAME VALUE ... BAG...
+
+# --- input ---------------------------------------------------------------------------------
+bag_paths: []                      # list of bag files, any number, read in this order
+cache_path: data/dataset.ftds      # node only: where the data set cache is written
+keep_alive: false                  # node only: stay up after the ingest (status stays latched)
+
+# --- topics ("" = not recorded) -------------------------------------------------------------
+image_topic: /camera/image_raw                        # sensor_msgs/Image (rgb8, bgr8, rgba8, bgra8, mono8)
+compressed_image_topic: /camera/image_raw/compressed  # sensor_msgs/CompressedImage, used when no raw image
+joint_state_topics: [/joint_states]                   # sensor_msgs/JointState publishers, merged by joint name
+action_topic: /action                                 # sensor_msgs/Joy (axes) or std_msgs/Float{32,64}MultiArray
+instruction_topic: /instruction                       # std_msgs/String, required
+task_topic: /task                                     # std_msgs/String, optional
+scene_spec_topic: /scene_spec                         # std_msgs/String JSON, optional (makes samples rebuildable)
+episode_topic: /episode                               # std_msgs/String "start k" / "end k success|failure"
+
+# --- state and action -----------------------------------------------------------------------
+joint_names: []                    # joints of the state, by name across all joint_state_topics;
+                                   # [] = every joint of the first episode, in order of appearance
+action_source: topic               # topic | derive (action = (s_{t+1} - s_t) * rate) | auto (topic if recorded)
+action_names: [vx, vy, vz, gripper]  # names of the action topic's entries ([] = a0, a1, ...)
+derived_action_joints: []          # joints whose velocity is the derived action ([] = all state joints)
+
+# --- synchronization ------------------------------------------------------------------------
+action_rate_hz: 10.0               # Hz; one sample per step of a grid at this rate, from the first action
+state_sync: linear                 # nearest | linear (interpolation of joint positions)
+sync_tolerance_s: 0.05             # s; a stream counts at a step only with data this close (else the step is dropped)
+
+# --- images ---------------------------------------------------------------------------------
+image_width: 64                    # px; the model's input size (0 and 0 keep the recorded size)
+image_height: 64                   # px
+
+# --- episodes and tasks ---------------------------------------------------------------------
+segmentation: per_bag              # per_bag (one bag = one episode) | markers (episode_topic) | time_gap
+episode_gap_s: 1.0                 # s; time_gap: a silence longer than this starts a new episode
+drop_failed_episodes: true         # leave out episodes whose end marker says failure
+task_source: auto                  # auto (task topic, else mapping file if given, else normalized
+                                   # instruction) | topic | mapping | instruction | fixed
+task_mapping_file: ""              # JSON object {"instruction text": "task id"}; keys are normalized
+fixed_task: ""                     # task_source fixed: the task of every episode
+
+# --- validation split and bad input ---------------------------------------------------------
+validation_fraction: 0.1           # fraction of each task's episodes held out (whole episodes)
+seed: 0                            # seeds the choice of validation episodes
+on_bad_episode: fail               # fail (stop with the error) | skip (leave it out, report why)
