@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>ftncfm_contrast</name>
+  <version>0.1.0</version>
+  <description>ftncfm's simulated tabletop benchmark (MuJoCo): scenes from specs, tasks, experts,
+    headless rendering, closed-loop evaluation; the scene side of contrastive verification.</description>
+  <maintainer email="dev@ftncfm.invalid">ftncfm developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>ftncfm_core</depend>
+  <build_depend>nlohmann-json</build_depend>
+  <depend>libmujoco-dev</depend>
+  <depend>opencv</depend>
+  <depend>libegl-dev</depend>
+  <depend>libosmesa6-dev</depend>
+  <test_depend>rosunit</test_depend>
+</package>
