@@ -5,16 +5,18 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-# ftncfm_sim (the simulator library) needs only ftncfm_core.
-find_package(catkin REQUIRED COMPONENTS ftncfm_core)
+# ftncfm_sim (the simulator library) needs only ftncfm_core; the recorder and nodes below need ROS.
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs ftncfm_ros roscpp rosbag actionlib
+  sensor_msgs geometry_msgs std_msgs tf2_msgs)
 find_package(mujoco REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ftncfm_sim
-  CATKIN_DEPENDS ftncfm_core)
+  LIBRARIES ftncfm_sim ftncfm_recorder
+  CATKIN_DEPENDS ftncfm_core ftncfm_msgs ftncfm_ros roscpp rosbag actionlib sensor_msgs
+    geometry_msgs std_msgs tf2_msgs)
 
 # ROS-free simulator library: scenes, tasks, rendering, experts, evaluation.
 add_library(ftncfm_sim
@@ -66,3 +68,31 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # --- ROS nodes (lead) ---
+# Demonstration bags: the bag writer and the expert recorder (ROS-free interface, rosbag inside).
+add_library(ftncfm_recorder src/bag_episode_writer.cpp src/demo_recorder.cpp src/demo_datasets.cpp)
+target_include_directories(ftncfm_recorder SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
+  PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ftncfm_recorder PUBLIC ftncfm_sim ${catkin_LIBRARIES}
+  PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+add_dependencies(ftncfm_recorder ${catkin_EXPORTED_TARGETS})
+
+add_executable(record_demos_node src/nodes/record_demos_node.cpp src/nodes/record_demos_server.cpp)
+target_link_libraries(record_demos_node ftncfm_recorder)
+add_executable(ftncfm_record src/tools/record_main.cpp)
+target_link_libraries(ftncfm_record ftncfm_recorder)
+
+install(TARGETS ftncfm_recorder
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS record_demos_node ftncfm_record RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_recorder test/test_recorder.cpp)
+  target_link_libraries(test_recorder ftncfm_recorder gtest_main)
+  add_rostest_gtest(test_record_demos_node test/record_demos.test test/test_record_demos_node.cpp)
+  target_link_libraries(test_record_demos_node ${catkin_LIBRARIES})
+  add_dependencies(test_record_demos_node ${catkin_EXPORTED_TARGETS})
+endif()

@@ -9,10 +9,20 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>ftncfm_core</depend>
+  <depend>ftncfm_msgs</depend>
+  <depend>ftncfm_ros</depend>
+  <depend>roscpp</depend>
+  <depend>rosbag</depend>
+  <depend>actionlib</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>tf2_msgs</depend>
   <build_depend>nlohmann-json</build_depend>
   <depend>libmujoco-dev</depend>
   <depend>opencv</depend>
   <depend>libegl-dev</depend>
   <depend>libosmesa6-dev</depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

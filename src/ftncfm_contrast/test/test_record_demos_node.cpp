@@ -1,0 +1,147 @@
+// Exercises record_demos_node over its service, its action and its topics.
+#include <actionlib/client/simple_action_client.h>
+#include <ftncfm_msgs/ListTasks.h>
+#include <ftncfm_msgs/PipelineStatus.h>
+#include <ftncfm_msgs/RecordDemosAction.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+
+#include <atomic>
+#include <filesystem>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Client = actionlib::SimpleActionClient<ftncfm_msgs::RecordDemosAction>;
+
+class RecordDemosNodeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ftncfm_node_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    ASSERT_TRUE(client_.waitForServer(ros::Duration(30.0)));
+    status_sub_ = nh_.subscribe<ftncfm_msgs::PipelineStatus>(
+        "/record_demos/record_demos/status_summary", 10,
+        [this](const ftncfm_msgs::PipelineStatus::ConstPtr& msg) { last_status_ = *msg; });
+    frame_sub_ = nh_.subscribe<sensor_msgs::Image>(
+        "/record_demos/camera/image_raw", 10,
+        [this](const sensor_msgs::Image::ConstPtr& msg) {
+          frame_width_ = msg->width;
+          ++frames_;
+        });
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  bool waitForStatus(uint8_t state, double seconds) {
+    const ros::Time until = ros::Time::now() + ros::Duration(seconds);
+    while (ros::Time::now() < until) {
+      if (last_status_.state == state) return true;
+      ros::Duration(0.05).sleep();
+    }
+    return false;
+  }
+
+  ros::NodeHandle nh_;
+  Client client_{"/record_demos/record_demos", true};
+  ros::Subscriber status_sub_, frame_sub_;
+  ftncfm_msgs::PipelineStatus last_status_;
+  std::atomic<int> frames_{0};
+  std::atomic<uint32_t> frame_width_{0};
+  fs::path dir_;
+};
+
+TEST_F(RecordDemosNodeTest, ListTasksNamesEveryTaskWithFamilyAndInstruction) {
+  ros::ServiceClient list = nh_.serviceClient<ftncfm_msgs::ListTasks>("/record_demos/list_tasks");
+  ASSERT_TRUE(list.waitForExistence(ros::Duration(10.0)));
+  ftncfm_msgs::ListTasks srv;
+  ASSERT_TRUE(list.call(srv));
+  EXPECT_GE(srv.response.names.size(), 8u);
+  EXPECT_EQ(srv.response.families.size(), srv.response.names.size());
+  EXPECT_EQ(srv.response.instructions.size(), srv.response.names.size());
+  for (const auto& instruction : srv.response.instructions) EXPECT_FALSE(instruction.empty());
+}
+
+TEST_F(RecordDemosNodeTest, RecordsBagsWithFeedbackFramesAndFinalStatus) {
+  ros::ServiceClient list = nh_.serviceClient<ftncfm_msgs::ListTasks>("/record_demos/list_tasks");
+  ftncfm_msgs::ListTasks srv;
+  ASSERT_TRUE(list.call(srv));
+  ros::Duration(0.5).sleep();  // let the frame subscription connect
+
+  ftncfm_msgs::RecordDemosGoal goal;
+  goal.tasks = {srv.response.names.front()};
+  goal.episodes_per_task = 2;
+  goal.seed = 5;
+  goal.output_dir = dir_.string();
+  goal.compression = "lz4";
+  std::vector<ftncfm_msgs::Progress> feedback;
+  client_.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                   [&](const ftncfm_msgs::RecordDemosFeedbackConstPtr& fb) {
+                     feedback.push_back(fb->progress);
+                   });
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(90.0)));
+  ASSERT_EQ(client_.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_.getResult()->error;
+  const auto result = client_.getResult();
+  EXPECT_TRUE(result->success);
+  EXPECT_EQ(result->episodes_recorded, 2u);
+  ASSERT_EQ(result->bags.size(), 2u);
+  for (const auto& bag : result->bags) EXPECT_TRUE(fs::exists(bag)) << bag;
+  ASSERT_FALSE(feedback.empty());
+  EXPECT_EQ(feedback.back().stage, "record");
+  EXPECT_EQ(feedback.back().total, 2u);
+  EXPECT_EQ(feedback.back().done, 2u);
+  EXPECT_TRUE(waitForStatus(ftncfm_msgs::PipelineStatus::SUCCEEDED, 5.0));
+  EXPECT_FLOAT_EQ(last_status_.fraction_done, 1.0f);
+  EXPECT_GT(frames_.load(), 0);
+  EXPECT_EQ(frame_width_.load(), 48u);
+}
+
+TEST_F(RecordDemosNodeTest, CancelStopsTheJobAndLeavesNoPartialBag) {
+  ftncfm_msgs::RecordDemosGoal goal;
+  goal.episodes_per_task = 50;  // far more than the test waits for
+  goal.seed = 100;
+  goal.output_dir = dir_.string();
+  std::atomic<bool> got_feedback{false};
+  client_.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                   [&](const ftncfm_msgs::RecordDemosFeedbackConstPtr&) { got_feedback = true; });
+  const ros::Time until = ros::Time::now() + ros::Duration(60.0);
+  while (!got_feedback && ros::Time::now() < until) ros::Duration(0.05).sleep();
+  ASSERT_TRUE(got_feedback);
+  client_.cancelGoal();
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(30.0)));
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::PREEMPTED);
+  EXPECT_FALSE(client_.getResult()->success);
+  EXPECT_EQ(client_.getResult()->error, "cancelled");
+  EXPECT_TRUE(waitForStatus(ftncfm_msgs::PipelineStatus::CANCELLED, 5.0));
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().extension(), ".bag") << entry.path();
+  }
+}
+
+TEST_F(RecordDemosNodeTest, BadGoalIsAbortedWithAClearError) {
+  ftncfm_msgs::RecordDemosGoal goal;
+  goal.tasks = {"no_such_task"};
+  goal.episodes_per_task = 1;
+  goal.output_dir = dir_.string();
+  client_.sendGoal(goal);
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(10.0)));
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_NE(client_.getResult()->error.find("no_such_task"), std::string::npos)
+      << client_.getResult()->error;
+  EXPECT_TRUE(waitForStatus(ftncfm_msgs::PipelineStatus::FAILED, 5.0));
+  EXPECT_NE(last_status_.message.find("no_such_task"), std::string::npos);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_record_demos_node");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  ros::shutdown();
+  return result;
+}
