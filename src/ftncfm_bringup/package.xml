@@ -1,0 +1,14 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>ftncfm_bringup</name>
+  <version>0.1.0</version>
+  <description>Launch files, YAML configs, rviz config and integration rostests of the ftncfm pipeline.</description>
+  <maintainer email="dev@ftncfm.invalid">ftncfm developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>ftncfm_contrast</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <test_depend>roslaunch</test_depend>
+  <test_depend>rostest</test_depend>
+</package>
