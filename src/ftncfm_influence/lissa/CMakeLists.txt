@@ -4,16 +4,16 @@ set(FTNCFM_LISSA_DIR ${CMAKE_CURRENT_LIST_DIR})
 find_package(Torch REQUIRED)
 
 add_library(ftncfm_lissa
-  ${FTNCFM_LISSA_DIR}/src/regression_problem.cpp
-  ${FTNCFM_LISSA_DIR}/src/hessian_vector.cpp
-  ${FTNCFM_LISSA_DIR}/src/lissa.cpp
-  ${FTNCFM_LISSA_DIR}/src/influence_scores.cpp
-  ${FTNCFM_LISSA_DIR}/src/elite_selection.cpp
   ${FTNCFM_LISSA_DIR}/src/base_influence.cpp
+  ${FTNCFM_LISSA_DIR}/src/elite_selection.cpp
+  ${FTNCFM_LISSA_DIR}/src/hessian_vector.cpp
+  ${FTNCFM_LISSA_DIR}/src/influence_scores.cpp
+  ${FTNCFM_LISSA_DIR}/src/influence_validation.cpp
+  ${FTNCFM_LISSA_DIR}/src/lissa.cpp
   ${FTNCFM_LISSA_DIR}/src/rank_statistics.cpp
-  ${FTNCFM_LISSA_DIR}/src/synthetic_problems.cpp
   ${FTNCFM_LISSA_DIR}/src/reference_solvers.cpp
-  ${FTNCFM_LISSA_DIR}/src/influence_validation.cpp)
+  ${FTNCFM_LISSA_DIR}/src/regression_problem.cpp
+  ${FTNCFM_LISSA_DIR}/src/synthetic_problems.cpp)
 target_include_directories(ftncfm_lissa PUBLIC
   $<BUILD_INTERFACE:${FTNCFM_LISSA_DIR}/include>
   $<INSTALL_INTERFACE:include>)
@@ -35,11 +35,11 @@ if(DEFINED CATKIN_PACKAGE_LIB_DESTINATION)
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-  install(TARGETS influence_validation influence_bench
+  install(TARGETS influence_bench influence_validation
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   install(PROGRAMS ${FTNCFM_LISSA_DIR}/bench/influence_bench.py
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-  install(DIRECTORY ${FTNCFM_LISSA_DIR}/include/ftncfm_influence/
+  install(DIRECTORY ${FTNCFM_LISSA_DIR}/include/${PROJECT_NAME}/
     DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 endif()
 

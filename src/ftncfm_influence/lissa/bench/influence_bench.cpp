@@ -56,8 +56,13 @@ int main(int argc, char** argv) {
   int64_t samples = 20000;
   int repeats = 3;
   uint64_t seed = 0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string arg = argv[i], value = argv[i + 1];
+  for (int i = 1; i < argc; i += 2) {
+    const std::string arg = argv[i];
+    if (i + 1 >= argc) {
+      std::cerr << "influence_bench: " << arg << " needs a value\n";
+      return 2;
+    }
+    const std::string value = argv[i + 1];
     if (arg == "--out")
       out = value;
     else if (arg == "--threads")

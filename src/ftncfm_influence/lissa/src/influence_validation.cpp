@@ -130,7 +130,8 @@ ModelChecks run_model_checks(const RegressionProblem& problem, const std::vector
 }
 
 void write_validation_json(const std::string& path, const SmallModelChecks& small,
-                           const ModelChecks& model, const std::string& notes) {
+                           const ModelChecks& model, const std::string& notes,
+                           const std::vector<std::pair<std::string, double>>& extra) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("write_validation_json: cannot write '" + path + "'");
   std::string escaped;
@@ -138,14 +139,15 @@ void write_validation_json(const std::string& path, const SmallModelChecks& smal
     if (ch == '"' || ch == '\\') escaped += '\\';
     escaped += ch;
   }
-  out << std::setprecision(6) << "{\n"
+  out << std::setprecision(9) << "{\n"
       << "  \"lissa_cosine_exact\": " << small.lissa_cosine_exact << ",\n"
       << "  \"lissa_cosine_exact_hessian_option\": " << small.lissa_cosine_exact_hessian << ",\n"
       << "  \"score_pearson_exact\": " << small.score_pearson_exact << ",\n"
       << "  \"loo_spearman\": " << small.loo_spearman << ",\n"
       << "  \"j50_cosine_cg\": " << model.j50_cosine_cg << ",\n"
-      << "  \"seed_spearman\": " << model.seed_spearman << ",\n"
-      << "  \"model\": {\"parameters\": " << model.parameters
+      << "  \"seed_spearman\": " << model.seed_spearman << ",\n";
+  for (const auto& [key, value] : extra) out << "  \"" << key << "\": " << value << ",\n";
+  out << "  \"model\": {\"parameters\": " << model.parameters
       << ", \"train_samples\": " << model.train_samples
       << ", \"scored_samples\": " << model.scored_samples
       << ", \"cg_iterations\": " << model.cg_iterations

@@ -64,6 +64,12 @@ int main(int argc, char** argv) {
               << checks.j50_cosine_cg << " (CG " << checks.cg_iterations << " iterations, residual "
               << checks.cg_relative_residual << "), seed_spearman " << checks.seed_spearman
               << std::endl;
+    auto repeated = defaults;  // how much of the seed spread four repeats remove
+    repeated.repeats = 4;
+    const auto checks_r4 = fi::run_model_checks(model.problem, model.train, model.validation,
+                                                model.train, repeated, seed + 1);
+    std::cout << "with R=4: j50_cosine_cg " << checks_r4.j50_cosine_cg << ", seed_spearman "
+              << checks_r4.seed_spearman << std::endl;
     const std::string notes =
         "Small-model figures: worst of a 242-parameter tanh MLP and a 578-parameter conv+MLP "
         "(trained 300 Adam steps), Gauss-Newton Hessian; lissa_cosine_exact uses full-batch H, "
@@ -75,8 +81,11 @@ int main(int argc, char** argv) {
         "yet; CG solves the same damped system (H + d s I) with the full-batch Gauss-Newton H; "
         "seed_spearman compares seeds " +
         std::to_string(seed) + " and " + std::to_string(seed + 1) +
-        " over all 4000 training samples. Threads: " + std::to_string(threads) + ".";
-    fi::write_validation_json(out, small, checks, notes);
+        " over all 4000 training samples; the *_repeats4 keys repeat both with R=4. Threads: " +
+        std::to_string(threads) + ".";
+    fi::write_validation_json(out, small, checks, notes,
+                              {{"j50_cosine_cg_repeats4", checks_r4.j50_cosine_cg},
+                               {"seed_spearman_repeats4", checks_r4.seed_spearman}});
     std::cout << "wrote " << out << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "influence_validation: " << e.what() << "\n";

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ftncfm_influence/lissa.h"
@@ -54,7 +55,9 @@ ModelChecks run_model_checks(const RegressionProblem& problem, const std::vector
 
 // Writes the JSON (keys lissa_cosine_exact, score_pearson_exact, loo_spearman, j50_cosine_cg,
 // seed_spearman, notes, plus diagnostics); throws std::runtime_error naming the file on failure.
+// extra: further named figures (diagnostics) written as top-level keys.
 void write_validation_json(const std::string& path, const SmallModelChecks& small,
-                           const ModelChecks& model, const std::string& notes);
+                           const ModelChecks& model, const std::string& notes,
+                           const std::vector<std::pair<std::string, double>>& extra = {});
 
 }  // namespace ftncfm::influence
