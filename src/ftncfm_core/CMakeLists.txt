@@ -23,7 +23,8 @@ target_include_directories(ftncfm_core PUBLIC include)
 # policy_model.cpp and training.cpp include torch; users of tensors also need find_package(Torch).
 add_library(ftncfm_models
   src/model_config.cpp src/vocabulary.cpp src/normalizer.cpp src/checkpoint_file.cpp
-  src/policy_net.cpp src/policy_model.cpp src/training.cpp src/torch_policy.cpp src/toy_dataset.cpp)
+  src/policy_net.cpp src/policy_model.cpp src/training.cpp src/torch_policy.cpp src/toy_dataset.cpp
+  src/malloc_tuning.cpp)
 target_include_directories(ftncfm_models PUBLIC include PRIVATE src)
 target_link_libraries(ftncfm_models PUBLIC ftncfm_core ${TORCH_LIBRARIES})
 

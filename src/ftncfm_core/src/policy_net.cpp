@@ -147,7 +147,7 @@ ImageEncoderImpl::ImageEncoderImpl(const ModelConfig& config)
   int64_t channels = coordinate_channels_ ? 5 : 3;
   int64_t height = config.image_height, width = config.image_width;
   for (size_t i = 0; i < config.cnn_channels.size(); ++i) {
-    const int64_t kernel = i == 0 ? 5 : 3;
+    constexpr int64_t kernel = 3;
     convs_->push_back(
         torch::nn::Conv2d(torch::nn::Conv2dOptions(channels, config.cnn_channels[i], kernel)
                               .stride(2)

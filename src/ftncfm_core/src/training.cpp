@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "checkpoint_file.h"
+#include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_core/policy_net.h"
 #include "policy_model_io.h"
 
@@ -77,6 +78,9 @@ void saveTrainingState(const std::string& path, const TrainingConfig& config,
        {{"step", loop.step},
         {"seed", config.seed},
         {"batch_size", config.batch_size},
+        {"learning_rate", config.learning_rate},
+        {"weight_decay", config.weight_decay},
+        {"augment_shift_pixels", config.augment_shift_pixels},
         {"train_count", set.train_indices.size()},
         {"rng", rng.str()},
         {"order", loop.order},
@@ -140,6 +144,17 @@ ResumedState loadTrainingState(const std::string& path, const TrainingConfig& co
       throw std::invalid_argument("it was trained with batch_size " +
                                   std::to_string(t.at("batch_size").get<int>()) + ", not " +
                                   std::to_string(config.batch_size));
+    }
+    // These must match for the continuation to equal an uninterrupted run.
+    if (t.at("learning_rate").get<double>() != config.learning_rate ||
+        t.at("weight_decay").get<double>() != config.weight_decay ||
+        t.at("augment_shift_pixels").get<int>() != config.augment_shift_pixels) {
+      throw std::invalid_argument(
+          "it was trained with learning_rate " +
+          std::to_string(t.at("learning_rate").get<double>()) + ", weight_decay " +
+          std::to_string(t.at("weight_decay").get<double>()) + ", augment_shift_pixels " +
+          std::to_string(t.at("augment_shift_pixels").get<int>()) +
+          "; the new run must use the same");
     }
     if (t.at("train_count").get<size_t>() != set.train_indices.size() ||
         loop.order.size() != set.train_indices.size() || loop.cursor > loop.order.size()) {
@@ -249,6 +264,7 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   checkIndices(set.train_data, set.train_indices, "train");
   checkIndices(set.validation_data, set.validation_indices, "validation");
   torch::set_num_threads(config.threads);
+  if (config.tune_malloc) tuneMallocForTorch();
   const auto start = Clock::now();
   const size_t train_count = set.train_indices.size();
   const size_t batch_size = std::min(static_cast<size_t>(config.batch_size), train_count);

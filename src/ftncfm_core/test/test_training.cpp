@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 #include "ftncfm_core/training.h"
 #include "tiny_model.h"
@@ -34,18 +36,58 @@ class TrainingTest : public ::testing::Test {
   std::filesystem::path directory_;
 };
 
-// 16 samples whose action depends on which colored block the instruction names.
-TEST_F(TrainingTest, PolicyOverfitsATinySet) {
-  const Dataset data = tinyDataset(4, 4, 0);
+// 16 samples: 4 scenes with 4 colored blocks each, one sample per block with the instruction
+// naming it. State and gripper are the same everywhere, so the action (the step to the named
+// block) is only predictable from the instruction word together with the image.
+Dataset groundingSet() {
+  const char* names[4] = {"red", "green", "blue", "yellow"};
+  const uint8_t rgb[4][3] = {{220, 30, 30}, {30, 200, 40}, {40, 60, 230}, {230, 210, 30}};
+  std::mt19937 rng(3);
+  Dataset data;
+  data.state_names = {"gripper_x", "gripper_y"};
+  data.action_names = {"dx", "dy"};
+  data.control_rate_hz = 10.0;
+  for (uint32_t scene = 0; scene < 4; ++scene) {
+    Image image;
+    image.width = image.height = 16;
+    image.rgb.assign(16 * 16 * 3, 110);
+    std::vector<int> cells = {0, 1, 2, 3, 4, 5, 6, 7, 8};  // a 3x3 grid of 5x5-pixel cells
+    std::shuffle(cells.begin(), cells.end(), rng);
+    std::vector<std::pair<int, int>> corners;
+    for (int c = 0; c < 4; ++c) {
+      const int x0 = 1 + 5 * (cells[c] % 3), y0 = 1 + 5 * (cells[c] / 3);
+      corners.emplace_back(x0, y0);
+      for (int y = y0; y < y0 + 3; ++y) {
+        for (int x = x0; x < x0 + 3; ++x) std::copy_n(rgb[c], 3, image.pixel(x, y));
+      }
+    }
+    for (uint32_t c = 0; c < 4; ++c) {
+      Sample sample;
+      sample.id = {"grounding.bag", scene, c};
+      sample.obs.image = image;
+      sample.obs.instruction = std::string("push the ") + names[c] + " block";
+      sample.task = sample.obs.instruction;
+      sample.obs.state = {0.5f, 0.5f};
+      sample.action = {(corners[c].first + 1) / 16.f - 0.5f, (corners[c].second + 1) / 16.f - 0.5f};
+      data.train_indices.push_back(data.samples.size());
+      data.samples.push_back(std::move(sample));
+    }
+  }
+  return data;
+}
+
+TEST_F(TrainingTest, PolicyOverfitsATinySetByGroundingTheInstruction) {
+  const Dataset data = groundingSet();
   ASSERT_EQ(data.train_indices.size(), 16u);
   auto config = tinyConfig();
-  config.budget_steps = 300;
-  config.eval_every = 300;
+  config.budget_steps = 200;
+  config.eval_every = 200;
+  config.learning_rate = 5e-3;
   const auto before = PolicyModel::forData(config.model, data, data.train_indices, config.seed);
   const double initial = before.loss(data, data.train_indices);
   const auto result = train(data, config);
   const double final_loss = result.model.loss(data, data.train_indices);
-  EXPECT_EQ(result.steps, 300);
+  EXPECT_EQ(result.steps, 200);
   EXPECT_EQ(result.stop_reason, "budget");
   EXPECT_GT(initial, 0.3);
   EXPECT_LT(final_loss, 0.01) << "initial " << initial;
@@ -159,6 +201,14 @@ TEST_F(TrainingTest, RejectsMismatchedResumeAndBadConfig) {
     FAIL() << "expected an error";
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find("batch_size"), std::string::npos) << error.what();
+  }
+  resume.batch_size = 16;
+  resume.learning_rate = 1e-3;
+  try {
+    train(data, resume);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("learning_rate"), std::string::npos) << error.what();
   }
   auto bad = tinyConfig();
   bad.patience = 0;

@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Other processes on the machine distort the figure: record how busy it was.
+  double load[1] = {-1.0};
+  if (getloadavg(load, 1) != 1) load[0] = -1.0;
   ftncfm::ToyDatasetOptions data_options;
   data_options.image_size = 64;
   data_options.episodes = 64;
@@ -91,7 +94,9 @@ int main(int argc, char** argv) {
       {"samples_per_second_median", median},
       {"seconds_per_step_median", batch / median},
       {"environment",
-       {{"OMP_WAIT_POLICY", environment("OMP_WAIT_POLICY")},
+       {{"load_average_1min_at_start", load[0]},
+        {"malloc_tuned_by_train", config.tune_malloc},
+        {"OMP_WAIT_POLICY", environment("OMP_WAIT_POLICY")},
         {"GLIBC_TUNABLES", environment("GLIBC_TUNABLES")}}}};
   const std::filesystem::path path(out);
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());

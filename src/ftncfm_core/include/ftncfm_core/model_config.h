@@ -15,7 +15,8 @@ struct ModelConfig {
   std::string image_encoder = "cnn_patches";
   int image_width = 64;  // input size; other images are resized (bilinear, antialiased)
   int image_height = 64;
-  std::vector<int> cnn_channels = {16, 32, 32};  // one stride-2 3x3 conv (first: 5x5) each
+  // One stride-2 3x3 conv + ReLU each: 64x64 -> 4x4 = 16 image tokens by default.
+  std::vector<int> cnn_channels = {16, 32, 32, 32};
   bool coordinate_channels = true;               // append x/y ramps to the RGB input (CoordConv)
   int keypoints = 16;                            // cnn_keypoints only
 
