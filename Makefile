@@ -16,7 +16,7 @@ CATKIN_ARGS = --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(CURDIR)/$(DEVEL_DIR) 
   -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES='$(PACKAGES)' -j$(JOBS)
 
-.PHONY: setup build demo test bench lint format clean
+.PHONY: setup build demo test bench baseline lint format clean
 setup:
 	@bash scripts/setup.sh
 
@@ -31,6 +31,10 @@ test: build
 
 bench: build
 	@bash scripts/with-ros.sh bash scripts/bench.sh
+
+# The full-data baseline study (resumable; hours on 2 cores): docs/results/full_data.json.
+baseline: build
+	@bash scripts/with-ros.sh bash scripts/full_data_baseline.sh
 
 lint: setup
 	@bash scripts/with-ros.sh catkin_lint -W1 --strict src

@@ -11,10 +11,13 @@ find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs ftncfm_ros roscp
 find_package(mujoco REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# Only ftncfm_evaluate links LibTorch (through ftncfm_models, a target of ftncfm_core's tree) to run
+# trained checkpoints; the simulator library stays Torch-free.
+find_package(Torch REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ftncfm_sim ftncfm_recorder
+  LIBRARIES ftncfm_sim ftncfm_policy_controls ftncfm_recorder
   CATKIN_DEPENDS ftncfm_core ftncfm_msgs ftncfm_ros roscpp rosbag actionlib sensor_msgs
     geometry_msgs std_msgs tf2_msgs)
 
@@ -42,16 +45,21 @@ target_link_libraries(ftncfm_sim PUBLIC mujoco::mujoco ${ftncfm_core_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # EGL / OSMesa are loaded at run time (see gl_context.cpp); only their headers are needed here.
 
+# Control experiments: Policy decorators (shuffled instruction, blank image, mean action replay).
+add_library(ftncfm_policy_controls src/control_policies.cpp)
+target_link_libraries(ftncfm_policy_controls PUBLIC ftncfm_sim)
+
 # Commands: closed-loop evaluation, the throughput bench, the documentation pictures.
 add_executable(ftncfm_evaluate src/tools/evaluate_main.cpp)
-target_link_libraries(ftncfm_evaluate ftncfm_sim nlohmann_json::nlohmann_json)
+target_link_libraries(ftncfm_evaluate ftncfm_policy_controls ftncfm_models
+  nlohmann_json::nlohmann_json)
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench ftncfm_sim nlohmann_json::nlohmann_json)
 add_executable(sim_montage src/tools/sim_montage.cpp)
 target_include_directories(sim_montage SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(sim_montage ftncfm_sim ${OpenCV_LIBS})
 
-install(TARGETS ftncfm_sim
+install(TARGETS ftncfm_sim ftncfm_policy_controls
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -65,6 +73,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_rendering.cpp
     test/test_tasks.cpp)
   target_link_libraries(test_sim ftncfm_sim gtest_main)
+  catkin_add_gtest(test_control_policies test/test_control_policies.cpp)
+  target_link_libraries(test_control_policies ftncfm_policy_controls gtest_main)
 endif()
 
 # --- ROS nodes (lead) ---

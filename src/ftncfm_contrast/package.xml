@@ -20,6 +20,8 @@
   <depend>tf2_msgs</depend>
   <build_depend>nlohmann-json</build_depend>
   <depend>libmujoco-dev</depend>
+  <!-- ftncfm_evaluate runs trained checkpoints (ftncfm_models, LibTorch). -->
+  <depend>libtorch-dev</depend>
   <depend>opencv</depend>
   <depend>libegl-dev</depend>
   <depend>libosmesa6-dev</depend>

@@ -3,6 +3,13 @@
 //     [--results-jsonl FILE (resume)] [--report-json FILE] [--summary-json
 //     docs/results/sim_experts.json]
 //     [--width 128 --height 128 --backend auto|egl|osmesa|none] [--verbose]
+// Policies: expert | random | checkpoint:PATH (a trained PolicyModel, TorchPolicy) |
+//   mean_action_trajectory:CACHE (replays the per-task mean action at each step over the training
+//   split of a data set cache; observation ignored).
+// Controls: --control shuffled_instruction|blank_image wraps every policy (control_policies.h);
+//   --control-seed N (default 0) is mixed into the per-episode draw of the other instruction.
+// --name LABEL names the (single) policy in the JSONL and summaries (default: the spec, plus
+//   "+CONTROL"); --threads N sets torch's threads for checkpoint policies (default 1).
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -10,21 +17,68 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftncfm_contrast/control_policies.h"
 #include "ftncfm_contrast/evaluation.h"
 #include "ftncfm_contrast/expert_policy.h"
 #include "ftncfm_contrast/random_policy.h"
+#include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/torch_policy.h"
 
 using namespace ftncfm;
 using namespace ftncfm::sim;
 
 namespace {
 
-PolicyFactory factoryFor(const std::string& policy) {
+bool startsWith(const std::string& text, const std::string& prefix) {
+  return text.compare(0, prefix.size(), prefix) == 0;
+}
+
+PolicyFactory baseFactory(const std::string& policy, int threads) {
   if (policy == "expert")
     return [](const SimEnv& env, uint64_t) { return std::make_unique<ExpertPolicy>(&env); };
   if (policy == "random")
     return [](const SimEnv&, uint64_t seed) { return std::make_unique<RandomPolicy>(seed); };
-  throw std::invalid_argument("--policy must be expert or random (got '" + policy + "')");
+  const std::string checkpoint = "checkpoint:", mean_action = "mean_action_trajectory:";
+  if (startsWith(policy, checkpoint)) {
+    // Loaded once; each episode gets its own copy (TorchPolicy owns its model).
+    auto model = std::make_shared<PolicyModel>(PolicyModel::load(policy.substr(checkpoint.size())));
+    setTorchThreads(threads);
+    return [model, policy](const SimEnv&, uint64_t) {
+      return std::make_unique<TorchPolicy>(model->clone(), policy);
+    };
+  }
+  if (startsWith(policy, mean_action)) {
+    const std::string cache = policy.substr(mean_action.size());
+    const Dataset data = loadDatasetCache(cache);
+    auto trajectories = std::make_shared<std::map<std::string, ActionTrajectory>>(
+        meanActionTrajectories(data, data.train_indices));
+    return [trajectories, cache](const SimEnv& env, uint64_t) -> std::unique_ptr<Policy> {
+      const auto found = trajectories->find(env.spec().task);
+      if (found == trajectories->end())
+        throw std::invalid_argument(cache + ": no training episodes of task " + env.spec().task);
+      return std::make_unique<MeanActionTrajectoryPolicy>(found->second);
+    };
+  }
+  throw std::invalid_argument(
+      "--policy must be expert, random, checkpoint:PATH or mean_action_trajectory:CACHE (got '" +
+      policy + "')");
+}
+
+PolicyFactory factoryFor(const std::string& policy, const std::string& control,
+                         uint64_t control_seed, int threads) {
+  PolicyFactory base = baseFactory(policy, threads);
+  if (control.empty()) return base;
+  if (control == "shuffled_instruction")
+    return [base, control_seed](const SimEnv& env, uint64_t seed) -> std::unique_ptr<Policy> {
+      return std::make_unique<ShuffledInstructionPolicy>(
+          base(env, seed), otherTaskInstruction(env.spec().task, seed ^ control_seed));
+    };
+  if (control == "blank_image")
+    return [base](const SimEnv& env, uint64_t seed) -> std::unique_ptr<Policy> {
+      return std::make_unique<BlankImagePolicy>(base(env, seed));
+    };
+  throw std::invalid_argument("--control must be shuffled_instruction or blank_image (got '" +
+                              control + "')");
 }
 
 std::vector<std::string> splitComma(const std::string& s) {
@@ -74,7 +128,9 @@ int main(int argc, char** argv) {
   try {
     std::vector<std::string> policies;
     EvaluationOptions options;
-    std::string report_json, summary_json;
+    std::string report_json, summary_json, control, name;
+    uint64_t control_seed = 0;
+    int threads = 1;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       auto value = [&]() -> std::string {
@@ -101,19 +157,30 @@ int main(int argc, char** argv) {
         options.render.height = std::stoi(value());
       else if (a == "--backend")
         options.render.backend = value();
+      else if (a == "--control")
+        control = value();
+      else if (a == "--control-seed")
+        control_seed = std::stoull(value());
+      else if (a == "--name")
+        name = value();
+      else if (a == "--threads")
+        threads = std::stoi(value());
       else if (a == "--verbose")
         options.verbose = true;
       else
         throw std::invalid_argument("unknown option '" + a +
                                     "' (see the header of evaluate_main.cpp)");
     }
-    if (policies.empty()) throw std::invalid_argument("give at least one --policy expert|random");
+    if (policies.empty()) throw std::invalid_argument("give at least one --policy");
+    if (!name.empty() && policies.size() != 1)
+      throw std::invalid_argument("--name labels a single --policy");
     if (options.seed_base < kDemoSeedLimit)
       throw std::invalid_argument("--seed-base below the demonstration seed limit");
     std::vector<EvaluationReport> reports;
     nlohmann::json all = nlohmann::json::array();
     for (const auto& p : policies) {
-      reports.push_back(evaluate(p, factoryFor(p), options));
+      const std::string label = !name.empty() ? name : (control.empty() ? p : p + "+" + control);
+      reports.push_back(evaluate(label, factoryFor(p, control, control_seed, threads), options));
       std::cout << reports.back().table() << std::endl;
       all.push_back(nlohmann::json::parse(reports.back().toJson()));
     }

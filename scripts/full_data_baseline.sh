@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# The full-data baseline study (issue 4): record the benchmark set, ingest it, train the policy on
+# all training data for each seed (SPEC convergence rule), train the guide model, evaluate each in
+# closed loop, run the controls on the first seed, write docs/results/full_data.json and the table
+# in docs/results.md. Every stage is cached or resumable: rerun the same command after an
+# interruption and it continues where it stopped (recording and ingest are skipped when done,
+# training resumes from its training state, evaluation from its JSONL).
+#   bash scripts/with-ros.sh bash scripts/full_data_baseline.sh      (or: make baseline)
+# Parameters (environment): SEEDS="42 123 1024" EPISODES=20 CONTROL_EPISODES=$EPISODES THREADS=2
+#   LR BATCH MAX_STEPS EVAL_EVERY PATIENCE AUGMENT GUIDE_FRACTION (defaults below, see
+#   docs/results.md for why they differ from the SPEC's optimizer defaults), FTNCFM_DATA=data.
+set -eo pipefail
+root="$(pwd)"
+data="${FTNCFM_DATA:-$root/data}"
+bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
+out="$data/full_data_baseline"
+SEEDS="${SEEDS:-42 123 1024}"
+EPISODES="${EPISODES:-20}"
+CONTROL_EPISODES="${CONTROL_EPISODES:-$EPISODES}"
+THREADS="${THREADS:-2}"
+LR="${LR:-5e-4}"
+BATCH="${BATCH:-64}"
+MAX_STEPS="${MAX_STEPS:-4000}"
+EVAL_EVERY="${EVAL_EVERY:-100}"
+PATIENCE="${PATIENCE:-5}"
+AUGMENT="${AUGMENT:-0}"
+GUIDE_FRACTION="${GUIDE_FRACTION:-0.10}"
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
+# STACK.md: large freed buffers stay mapped (training also tunes malloc in-process).
+export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=17179869184}"
+mkdir -p "$out"
+log() { echo "[baseline $(date +%H:%M:%S)] $*"; }
+
+log "1/6 benchmark demonstrations (cached in $data/benchmark)"
+"$bin/ftncfm_contrast/ftncfm_record" --set benchmark --dir "$data/benchmark"
+
+cache="$data/benchmark.ftds"
+newest_bag=$(ls -t "$data"/benchmark/*.bag | head -n 1)
+if [ -f "$cache" ] && [ "$cache" -nt "$newest_bag" ]; then
+  log "2/6 ingest: $cache is newer than the bags, kept"
+else
+  log "2/6 ingest -> $cache"
+  "$bin/ftncfm_influence/ftncfm_ingest" -o "$cache" "$data"/benchmark/*.bag
+fi
+
+train_args=(--data "$cache" --threads "$THREADS" --lr "$LR" --batch "$BATCH"
+  --max-steps "$MAX_STEPS" --eval-every "$EVAL_EVERY" --patience "$PATIENCE"
+  --augment-shift "$AUGMENT" --checkpoint-every 200 --log-every 100)
+
+# train NAME SEED [extra ftncfm_train args]: skipped when done, resumed from its state otherwise.
+train() {
+  local dir="$out/$1" seed="$2"
+  shift 2
+  mkdir -p "$dir"
+  if [ -f "$dir/result.json" ] && [ -f "$dir/policy.ckpt" ]; then
+    log "  $(basename "$dir"): trained, kept"
+    return
+  fi
+  local resume=()
+  [ -f "$dir/state.ckpt" ] && resume=(--resume "$dir/state.ckpt") && log "  resuming $dir"
+  "$bin/ftncfm_core/ftncfm_train" "${train_args[@]}" --seed "$seed" --out "$dir/policy.ckpt" \
+    --state "$dir/state.ckpt" --result "$dir/result.json" "${resume[@]}" "$@" \
+    2>&1 | tee -a "$dir/train.log"
+}
+
+evaluate() {  # evaluate LABEL EPISODES ARGS...
+  local label="$1" episodes="$2"
+  shift 2
+  "$bin/ftncfm_contrast/ftncfm_evaluate" --name "$label" --episodes "$episodes" \
+    --results-jsonl "$out/episodes.jsonl" --threads 1 "$@"
+}
+
+first_seed="${SEEDS%% *}"
+for seed in $SEEDS; do
+  log "3/6 policy seed $seed (convergence rule: eval every $EVAL_EVERY, patience $PATIENCE, cap $MAX_STEPS)"
+  train "seed$seed" "$seed"
+  log "4/6 closed-loop evaluation of seed $seed ($EPISODES episodes per task)"
+  evaluate "seed$seed" "$EPISODES" --policy "checkpoint:$out/seed$seed/policy.ckpt"
+  if [ "$seed" = "$first_seed" ]; then
+    log "5/6 controls on seed $seed ($CONTROL_EPISODES episodes per task)"
+    for control in shuffled_instruction blank_image; do
+      evaluate "seed$seed+$control" "$CONTROL_EPISODES" --control "$control" \
+        --policy "checkpoint:$out/seed$seed/policy.ckpt"
+    done
+    evaluate "mean_action_trajectory" "$CONTROL_EPISODES" --policy "mean_action_trajectory:$cache"
+  fi
+done
+
+standard_steps=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps'])" \
+  "$out/seed$first_seed/result.json")
+log "6/6 guide model: $GUIDE_FRACTION of $standard_steps steps (seed $first_seed), then its evaluation"
+train guide "$first_seed" --guide-of "$standard_steps" --guide-fraction "$GUIDE_FRACTION"
+evaluate guide "$EPISODES" --policy "checkpoint:$out/guide/policy.ckpt"
+
+/usr/bin/python3 "$root/scripts/full_data_results.py" --dir "$out" --seeds $SEEDS \
+  --episodes "$EPISODES" --control-episodes "$CONTROL_EPISODES" \
+  --json "$root/docs/results/full_data.json" --markdown "$root/docs/results.md"
+log "done: docs/results/full_data.json"
