@@ -41,10 +41,15 @@ std::string env_or(const char* name, const char* fallback) {
   return v ? v : fallback;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+// 1-minute load average: timings on a shared machine mean little without it.
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string first;
+  return in >> first ? first : "unknown";
 }
+
+// The fastest run: on a shared machine the others are slowed by other processes.
+double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 }  // namespace
 
@@ -54,7 +59,7 @@ int main(int argc, char** argv) {
   std::string python_script = "src/ftncfm_influence/lissa/bench/influence_bench.py";
   int threads = 1;
   int64_t samples = 20000;
-  int repeats = 3;
+  int repeats = 5;
   uint64_t seed = 0;
   for (int i = 1; i < argc; i += 2) {
     const std::string arg = argv[i];
@@ -123,7 +128,7 @@ int main(int argc, char** argv) {
       scores = fi::directional_derivatives(model.problem, s_val, model.train, scoring);
       score_times.push_back(seconds_since(start));
     }
-    const double cpp_rate = static_cast<double>(samples) / median(score_times);
+    const double cpp_rate = static_cast<double>(samples) / fastest(score_times);
 
     // Hand the same model and data to the Python side.
     std::system(("mkdir -p '" + work_dir + "'").c_str());
@@ -162,7 +167,7 @@ int main(int argc, char** argv) {
 
     std::ofstream json(out);
     if (!json) throw std::runtime_error("influence_bench: cannot write '" + out + "'");
-    json << "{\n  \"s_val_seconds\": " << median(s_val_times)
+    json << "{\n  \"s_val_seconds\": " << fastest(s_val_times)
          << ",\n  \"cpp_samples_per_second\": " << cpp_rate
          << ",\n  \"python_samples_per_second\": " << python_rate
          << ",\n  \"ratio\": " << cpp_rate / python_rate
@@ -171,14 +176,14 @@ int main(int argc, char** argv) {
          << ",\n  \"notes\": \"Stand-in for the guide model: tanh MLP 32-256-256-8 ("
          << fi::parameter_count(model.problem) << " params), " << samples
          << " training samples scored against one s_val, chunks of " << scoring.chunk_size
-         << ", median of " << repeats << " runs each side. s_val: LiSSA defaults (J=50, d=0.01, "
+         << ", fastest of " << repeats << " runs each side. s_val: LiSSA defaults (J=50, d=0.01, "
          << "minibatch 32, R=1, auto scale incl. power iteration and g_val). epoch: one Adam pass, "
          << "batch 256. Python: the same batched double-backward algorithm with Debian "
          << "python3-torch on the same weights/data, run as a child process. Environment: "
          << threads << " thread(s), OMP_WAIT_POLICY=" << env_or("OMP_WAIT_POLICY", "unset")
-         << ", GLIBC_TUNABLES=" << env_or("GLIBC_TUNABLES", "unset")
-         << ". The lead reruns this on the default guide model.\"\n}\n";
-    std::cout << "s_val " << median(s_val_times) << " s; C++ " << cpp_rate << " samples/s; Python "
+         << ", GLIBC_TUNABLES=" << env_or("GLIBC_TUNABLES", "unset") << ", load average at the end "
+         << load_average() << ". The lead reruns this on the default guide model.\"\n}\n";
+    std::cout << "s_val " << fastest(s_val_times) << " s; C++ " << cpp_rate << " samples/s; Python "
               << python_rate << " samples/s; epoch " << epoch_seconds << " s; wrote " << out
               << std::endl;
   } catch (const std::exception& e) {
