@@ -31,30 +31,23 @@ def cases(path):
 def main():
     results = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "build/test_results")
     files = sorted(results.rglob("*.xml")) if results.exists() else []
-    # rostest-*.xml summarises a rostest whose node also wrote rosunit-*.xml / gtest-*.xml;
-    # count the node's own file and keep the summary only for what it alone reports (a crash).
-    per_package = {}
-    for f in files:
-        per_package.setdefault(f.parent, []).append(f)
+    # rostest-*.xml holds one summary case per test node of a .test file, beside the node's own
+    # gtest/rosunit file: count a summary case only when it failed (a crash, a launch error or a
+    # missing result), so passing node tests are not counted twice.
     passed = failed = skipped = 0
     failures = []
-    for pkg_dir, pkg_files in per_package.items():
-        seen = set()
-        ordered = sorted(pkg_files, key=lambda p: p.name.startswith("rostest-"))
-        for f in ordered:
-            for name, status, detail in cases(f):
-                key = name.split(".")[-1] if f.name.startswith("rostest-") else name
-                if f.name.startswith("rostest-") and (key in seen or name in seen):
-                    continue
-                seen.add(name)
-                seen.add(key)
-                if status == "passed":
-                    passed += 1
-                elif status == "skipped":
-                    skipped += 1
-                else:
-                    failed += 1
-                    failures.append(f"{pkg_dir.name}/{f.name}: {name} {detail}".strip())
+    for f in files:
+        summary = f.name.startswith("rostest-")
+        for name, status, detail in cases(f):
+            if summary and status == "passed":
+                continue
+            if status == "passed":
+                passed += 1
+            elif status == "skipped":
+                skipped += 1
+            else:
+                failed += 1
+                failures.append(f"{f.parent.name}/{f.name}: {name} {detail}".strip())
     for line in failures:
         print(f"FAILED: {line}")
     print(f"[test] {len(files)} result files in {results}")

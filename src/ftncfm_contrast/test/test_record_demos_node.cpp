@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <unistd.h>
 
 namespace {
 

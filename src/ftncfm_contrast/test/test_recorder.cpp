@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <unistd.h>
 
 #include "bag_reader.h"
 #include "ftncfm_contrast/demo_recorder.h"

@@ -1,15 +1,20 @@
 // sim_bench: throughput of the simulator on one thread at the default resolution.
 //   frames_per_second: control steps per second, each = step (50 physics steps) + render.
-//   episodes_per_second: expert episodes (simulate + render every step), cycling over the tasks.
+//   episodes_per_second: the recorder's episodes: expert rollout (simulate + render every step) and
+//     writing the bag (raw images, no compression), cycling over the tasks.
+//   expert_episodes_per_second: the same rollouts without writing a bag.
 // Median of several runs. Usage: sim_bench [--out docs/results/sim_bench.json] [--runs 5]
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "ftncfm_contrast/demo_recorder.h"
 #include "ftncfm_contrast/evaluation.h"
 #include "ftncfm_contrast/expert_policy.h"
 #include "ftncfm_contrast/random_policy.h"
@@ -45,7 +50,14 @@ int main(int argc, char** argv) {
   try {
     RenderOptions render;  // the default resolution
     SimEnv env(makeScene("pick_ball_into_bowl", 0), render);
-    std::vector<double> fps, eps;
+    std::vector<double> fps, eps, expert_eps;
+    DemoRecorderParams recorder_params;
+    recorder_params.render = render;
+    const DemoRecorder recorder(recorder_params);
+    const std::string bag = (std::filesystem::temp_directory_path() /
+                             ("ftncfm_sim_bench_" + std::to_string(::getpid()) + ".bag"))
+                                .string();
+    ftncfm::CancelToken never;
     for (int r = 0; r < runs; ++r) {
       RandomPolicy policy(r);
       env.reset();
@@ -64,19 +76,25 @@ int main(int argc, char** argv) {
         ExpertPolicy expert(&env);
         runEpisode(env, expert);
       }
+      expert_eps.push_back(tasks.size() / seconds(t0));
+      t0 = std::chrono::steady_clock::now();
+      for (const std::string& task : tasks) recorder.recordEpisode(task, 100 + r, bag, never);
       eps.push_back(tasks.size() / seconds(t0));
+      std::filesystem::remove(bag);
       std::cerr << "run " << r << ": " << fps.back() << " frames/s, " << eps.back()
-                << " episodes/s\n";
+                << " recorded episodes/s, " << expert_eps.back() << " expert episodes/s\n";
     }
     nlohmann::json j = {{"resolution", {render.width, render.height}},
                         {"frames_per_second", median(fps)},
                         {"episodes_per_second", median(eps)},
+                        {"expert_episodes_per_second", median(expert_eps)},
                         {"runs", runs},
                         {"backend", env.renderBackend()},
                         {"threads", 1},
                         {"lp_num_threads", std::getenv("LP_NUM_THREADS")},
                         {"frames_per_second_runs", fps},
-                        {"episodes_per_second_runs", eps}};
+                        {"episodes_per_second_runs", eps},
+                        {"expert_episodes_per_second_runs", expert_eps}};
     std::ofstream f(out);
     if (!f) throw std::runtime_error("cannot write " + out);
     f << j.dump(2) << "\n";
