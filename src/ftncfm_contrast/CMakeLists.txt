@@ -46,8 +46,10 @@ target_link_libraries(ftncfm_sim PUBLIC mujoco::mujoco ${ftncfm_core_LIBRARIES}
 # EGL / OSMesa are loaded at run time (see gl_context.cpp); only their headers are needed here.
 
 # Control experiments: Policy decorators (shuffled instruction, blank image, mean action replay).
-add_library(ftncfm_policy_controls src/control_policies.cpp)
-target_link_libraries(ftncfm_policy_controls PUBLIC ftncfm_sim)
+# ingest_resize_policy.cpp resizes closed-loop images as ingest resized the training images.
+add_library(ftncfm_policy_controls src/control_policies.cpp src/ingest_resize_policy.cpp)
+target_include_directories(ftncfm_policy_controls SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ftncfm_policy_controls PUBLIC ftncfm_sim PRIVATE ${OpenCV_LIBS})
 
 # Commands: closed-loop evaluation, the throughput bench, the documentation pictures.
 add_executable(ftncfm_evaluate src/tools/evaluate_main.cpp)
@@ -75,6 +77,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_sim ftncfm_sim gtest_main)
   catkin_add_gtest(test_control_policies test/test_control_policies.cpp)
   target_link_libraries(test_control_policies ftncfm_policy_controls gtest_main)
+  catkin_add_gtest(test_ingest_resize_policy test/test_ingest_resize_policy.cpp)
+  target_link_libraries(test_ingest_resize_policy ftncfm_policy_controls gtest_main)
 endif()
 
 # --- ROS nodes (lead) ---

@@ -10,6 +10,9 @@
 //   --control-seed N (default 0) is mixed into the per-episode draw of the other instruction.
 // --name LABEL names the (single) policy in the JSONL and summaries (default: the spec, plus
 //   "+CONTROL"); --threads N sets torch's threads for checkpoint policies (default 1).
+// --resize ingest|model: checkpoint policies see camera images area-resized to the model's input
+//   as ingest made the training images (default, ingest_resize_policy.h), or resized inside the
+//   model (antialiased bilinear; not the training pixels).
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -20,6 +23,7 @@
 #include "ftncfm_contrast/control_policies.h"
 #include "ftncfm_contrast/evaluation.h"
 #include "ftncfm_contrast/expert_policy.h"
+#include "ftncfm_contrast/ingest_resize_policy.h"
 #include "ftncfm_contrast/random_policy.h"
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_core/torch_policy.h"
@@ -33,7 +37,7 @@ bool startsWith(const std::string& text, const std::string& prefix) {
   return text.compare(0, prefix.size(), prefix) == 0;
 }
 
-PolicyFactory baseFactory(const std::string& policy, int threads) {
+PolicyFactory baseFactory(const std::string& policy, int threads, bool model_resize) {
   if (policy == "expert")
     return [](const SimEnv& env, uint64_t) { return std::make_unique<ExpertPolicy>(&env); };
   if (policy == "random")
@@ -43,8 +47,11 @@ PolicyFactory baseFactory(const std::string& policy, int threads) {
     // Loaded once; each episode gets its own copy (TorchPolicy owns its model).
     auto model = std::make_shared<PolicyModel>(PolicyModel::load(policy.substr(checkpoint.size())));
     setTorchThreads(threads);
-    return [model, policy](const SimEnv&, uint64_t) {
-      return std::make_unique<TorchPolicy>(model->clone(), policy);
+    return [model, policy, model_resize](const SimEnv&, uint64_t) -> std::unique_ptr<Policy> {
+      auto torch_policy = std::make_unique<TorchPolicy>(model->clone(), policy);
+      if (model_resize) return torch_policy;
+      return std::make_unique<IngestResizePolicy>(
+          std::move(torch_policy), model->config().image_width, model->config().image_height);
     };
   }
   if (startsWith(policy, mean_action)) {
@@ -65,8 +72,8 @@ PolicyFactory baseFactory(const std::string& policy, int threads) {
 }
 
 PolicyFactory factoryFor(const std::string& policy, const std::string& control,
-                         uint64_t control_seed, int threads) {
-  PolicyFactory base = baseFactory(policy, threads);
+                         uint64_t control_seed, int threads, bool model_resize) {
+  PolicyFactory base = baseFactory(policy, threads, model_resize);
   if (control.empty()) return base;
   if (control == "shuffled_instruction")
     return [base, control_seed](const SimEnv& env, uint64_t seed) -> std::unique_ptr<Policy> {
@@ -131,6 +138,7 @@ int main(int argc, char** argv) {
     std::string report_json, summary_json, control, name;
     uint64_t control_seed = 0;
     int threads = 1;
+    bool model_resize = false;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       auto value = [&]() -> std::string {
@@ -163,7 +171,12 @@ int main(int argc, char** argv) {
         control_seed = std::stoull(value());
       else if (a == "--name")
         name = value();
-      else if (a == "--threads")
+      else if (a == "--resize") {
+        const std::string how = value();
+        if (how != "ingest" && how != "model")
+          throw std::invalid_argument("--resize must be ingest or model (got '" + how + "')");
+        model_resize = how == "model";
+      } else if (a == "--threads")
         threads = std::stoi(value());
       else if (a == "--verbose")
         options.verbose = true;
@@ -180,7 +193,8 @@ int main(int argc, char** argv) {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& p : policies) {
       const std::string label = !name.empty() ? name : (control.empty() ? p : p + "+" + control);
-      reports.push_back(evaluate(label, factoryFor(p, control, control_seed, threads), options));
+      reports.push_back(
+          evaluate(label, factoryFor(p, control, control_seed, threads, model_resize), options));
       std::cout << reports.back().table() << std::endl;
       all.push_back(nlohmann::json::parse(reports.back().toJson()));
     }
