@@ -84,7 +84,11 @@ int main(int argc, char** argv) {
       std::cerr << "run " << r << ": " << fps.back() << " frames/s, " << eps.back()
                 << " recorded episodes/s, " << expert_eps.back() << " expert episodes/s\n";
     }
+    // The machine is shared: record how busy it was, so a figure can be judged.
+    double load[1] = {-1.0};
+    getloadavg(load, 1);
     nlohmann::json j = {{"resolution", {render.width, render.height}},
+                        {"load_average_1min_at_end", load[0]},
                         {"frames_per_second", median(fps)},
                         {"episodes_per_second", median(eps)},
                         {"expert_episodes_per_second", median(expert_eps)},
