@@ -6,7 +6,7 @@
 # interruption and it continues where it stopped (recording and ingest are skipped when done,
 # training resumes from its training state, evaluation from its JSONL).
 #   bash scripts/with-ros.sh bash scripts/full_data_baseline.sh      (or: make baseline)
-# Parameters (environment): SEEDS="42 123 1024" EPISODES=20 CONTROL_EPISODES=$EPISODES THREADS=2
+# Parameters (environment): SEEDS="42 123 1024" EPISODES=20 CONTROL_EPISODES=10 THREADS=2
 #   LR BATCH MAX_STEPS EVAL_EVERY PATIENCE AUGMENT GUIDE_FRACTION (defaults below, see
 #   docs/results.md for why they differ from the SPEC's optimizer defaults), FTNCFM_DATA=data.
 set -eo pipefail
@@ -16,7 +16,7 @@ bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
 out="$data/full_data_baseline"
 SEEDS="${SEEDS:-42 123 1024}"
 EPISODES="${EPISODES:-20}"
-CONTROL_EPISODES="${CONTROL_EPISODES:-$EPISODES}"
+CONTROL_EPISODES="${CONTROL_EPISODES:-10}"
 THREADS="${THREADS:-2}"
 LR="${LR:-5e-4}"
 BATCH="${BATCH:-64}"
@@ -35,8 +35,12 @@ log "1/6 benchmark demonstrations (cached in $data/benchmark)"
 "$bin/ftncfm_contrast/ftncfm_record" --set benchmark --dir "$data/benchmark"
 
 cache="$data/benchmark.ftds"
-newest_bag=$(ls -t "$data"/benchmark/*.bag | head -n 1)
-if [ -f "$cache" ] && [ "$cache" -nt "$newest_bag" ]; then
+cache_fresh=0
+if [ -f "$cache" ]; then
+  cache_fresh=1
+  for bag in "$data"/benchmark/*.bag; do [ "$bag" -nt "$cache" ] && cache_fresh=0 && break; done
+fi
+if [ "$cache_fresh" = 1 ]; then
   log "2/6 ingest: $cache is newer than the bags, kept"
 else
   log "2/6 ingest -> $cache"
