@@ -83,3 +83,62 @@ endif()
 
 # Stage 1 base influence (LiSSA), a self-contained ROS-free library: see lissa/CMakeLists.txt.
 include(lissa/CMakeLists.txt)
+
+# ---------------------------------------------------------------------------------------------
+# Stage 1 as a distributed job: policy adapter, job/scheduler/results (ROS-free, ftncfm_influence_job),
+# and the influence_coordinator / influence_worker nodes (docs/influence.md, "Nodes").
+# ---------------------------------------------------------------------------------------------
+# Only policy_problem.cpp includes <torch/torch.h> (via policy_net.h); influence_engine.cpp uses ATen.
+add_library(ftncfm_influence_job
+  src/policy_problem.cpp
+  src/influence_engine.cpp
+  src/influence_scheduler.cpp
+  src/influence_results.cpp
+  src/influence_blob.cpp
+  src/influence_job.cpp)
+target_include_directories(ftncfm_influence_job PUBLIC include)
+target_include_directories(ftncfm_influence_job SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(ftncfm_influence_job ftncfm_lissa ftncfm_models nlohmann_json::nlohmann_json)
+
+add_library(ftncfm_influence_nodes
+  src/nodes/influence_coordinator.cpp
+  src/nodes/influence_worker.cpp)
+target_link_libraries(ftncfm_influence_nodes ftncfm_influence_job ${catkin_LIBRARIES})
+add_dependencies(ftncfm_influence_nodes ${catkin_EXPORTED_TARGETS})
+
+add_executable(influence_coordinator src/nodes/influence_coordinator_main.cpp)
+target_link_libraries(influence_coordinator ftncfm_influence_nodes)
+add_executable(influence_worker src/nodes/influence_worker_main.cpp)
+target_link_libraries(influence_worker ftncfm_influence_nodes)
+
+install(TARGETS ftncfm_influence_job ftncfm_influence_nodes
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS influence_coordinator influence_worker
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # A tiny data set cache and a freshly initialized policy checkpoint, made by the tests themselves.
+  add_library(ftncfm_influence_test_data test/influence_test_data.cpp)
+  target_link_libraries(ftncfm_influence_test_data ftncfm_influence_job)
+
+  catkin_add_gtest(test_influence_job test/test_influence_job.cpp)
+  target_link_libraries(test_influence_job ftncfm_influence_test_data gtest_main)
+  catkin_add_gtest(test_policy_problem test/test_policy_problem.cpp)
+  target_link_libraries(test_policy_problem ftncfm_influence_test_data gtest_main)
+
+  # The nodes end to end; the same test with K = 1, 2, 3 workers, then worker death and cancel.
+  add_rostest_gtest(test_influence_nodes test/influence_nodes.test test/test_influence_nodes.cpp)
+  target_link_libraries(test_influence_nodes ftncfm_influence_test_data ${catkin_LIBRARIES})
+  add_dependencies(test_influence_nodes ${catkin_EXPORTED_TARGETS} influence_coordinator
+    influence_worker)
+  add_rostest(test/influence_nodes.test ARGS workers:=2 DEPENDENCIES test_influence_nodes)
+  add_rostest(test/influence_nodes.test ARGS workers:=3 DEPENDENCIES test_influence_nodes)
+  add_rostest_gtest(test_influence_faults test/influence_faults.test
+    test/test_influence_faults.cpp)
+  target_link_libraries(test_influence_faults ftncfm_influence_test_data ${catkin_LIBRARIES})
+  add_dependencies(test_influence_faults ${catkin_EXPORTED_TARGETS} influence_coordinator
+    influence_worker)
+endif()

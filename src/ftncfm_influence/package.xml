@@ -17,4 +17,5 @@
   <depend>libopencv-dev</depend>
   <depend>nlohmann-json-dev</depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

@@ -5,8 +5,10 @@ find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs 
 
 add_message_files(FILES
   SampleId.msg FeatureVector.msg FeatureChunk.msg InfluenceRecord.msg InfluenceRecordArray.msg
-  Progress.msg PipelineStatus.msg TrainingProgress.msg)
-add_service_files(FILES RenderCounterexample.srv ListTasks.srv)
+  Progress.msg PipelineStatus.msg TrainingProgress.msg
+  WorkerHeartbeat.msg ShardResult.msg InfluenceSummary.msg)
+add_service_files(FILES RenderCounterexample.srv ListTasks.srv
+  RequestShard.srv SubmitShard.srv FetchBlob.srv)
 add_action_files(FILES ScoreInfluence.action Distill.action RecordDemos.action)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs actionlib_msgs)
 

@@ -1,0 +1,76 @@
+// A guide model and its data set loaded for Stage 1: s_val per task by LiSSA and batched
+// Score_base of samples along a given s_val. Torch-free interface (the tensors stay inside), so the
+// job and the nodes compile without LibTorch headers. Used by the coordinator (s_val, and scoring
+// without workers) and by every worker (scoring its shards).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ftncfm_core/dataset.h"
+
+namespace ftncfm {
+
+// The LiSSA parameters (lissa.h, docs/influence.md) as plain data.
+struct LissaSettings {
+  int64_t depth = 50;           // J
+  double damping = 0.01;        // d; effective damping is d * scale
+  int64_t minibatch_size = 32;  // samples per Hessian minibatch
+  int64_t repeats = 1;          // R
+  double scale = 0.0;           // s; 0 = auto (scale_margin * lambda_max)
+  double scale_margin = 1.5;
+  int64_t power_iterations = 20;
+  int64_t power_batch_size = 256;
+  std::string hessian = "gauss_newton";  // or "exact"
+  uint64_t seed = 0;                     // task t uses seed + t
+};
+
+// s_val of one task with the LiSSA diagnostics.
+struct TaskSolution {
+  std::string task;
+  std::vector<float> s_val;  // flat, parameter registration order; the model's dtype (float32)
+  size_t validation_samples = 0;
+  size_t scored_samples = 0;
+  double scale = 0.0;
+  double damping = 0.0;
+  double effective_damping = 0.0;
+  double lambda_max = 0.0;
+  double final_residual = 0.0;  // ||h_J - h_{J-1}|| of the last repeat
+  double seconds = 0.0;
+};
+
+class InfluenceEngine {
+ public:
+  // Loads and verifies both files; throws std::runtime_error naming the file and the problem.
+  InfluenceEngine(const std::string& dataset_path, const std::string& model_path);
+  ~InfluenceEngine();
+  InfluenceEngine(const InfluenceEngine&) = delete;
+  InfluenceEngine& operator=(const InfluenceEngine&) = delete;
+
+  const Dataset& dataset() const;
+  const std::string& datasetId() const;  // the cache's id (payload checksum)
+  size_t parameterCount() const;
+
+  // s_val = (H + d s I)^-1 g_val, H the Hessian of the training objective (all training samples),
+  // g_val the mean loss gradient of `validation` (data set indices).
+  TaskSolution solveTask(const std::string& task, const std::vector<size_t>& validation,
+                         const LissaSettings& settings, uint64_t seed) const;
+
+  // Called after every chunk with (chunks done, chunks total); may throw to stop (cancel).
+  using ChunkCallback = std::function<void(size_t, size_t)>;
+  // Score_base = g_i^T s_val for `samples` (data set indices), in chunks of chunk_size positions
+  // of this list. A list that is one shard of a longer list cut on the chunk grid gets
+  // bit-identical scores to the longer list.
+  std::vector<double> score(const std::vector<uint32_t>& samples, const std::vector<float>& s_val,
+                            uint32_t chunk_size, const ChunkCallback& after_chunk = {}) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ftncfm

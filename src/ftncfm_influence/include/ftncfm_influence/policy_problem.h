@@ -1,0 +1,18 @@
+// The policy network and a data set as the LiSSA library's RegressionProblem: outputs are the
+// policy's normalized actions, targets the samples' normalized actions (so the per-sample loss is
+// the training MSE), parameters the policy's parameters (SPEC: influence gradients are taken w.r.t.
+// the policy's parameters). Pulls in ATen headers: include it only in .cpp files that do tensor
+// work.
+#pragma once
+
+#include "ftncfm_core/dataset.h"
+#include "ftncfm_core/policy_model.h"
+#include "ftncfm_influence/regression_problem.h"
+
+namespace ftncfm {
+
+// Problem indices are indices into data.samples. model and data must outlive the problem; the
+// model is put in eval mode (no dropout), so a sample's output does not depend on its batch.
+influence::RegressionProblem makePolicyProblem(PolicyModel& model, const Dataset& data);
+
+}  // namespace ftncfm

@@ -1,0 +1,118 @@
+#include "ftncfm_influence/influence_blob.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace ftncfm {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr uint64_t kFnvOffset = 14695981039346656037ull;
+constexpr uint64_t kFnvPrime = 1099511628211ull;
+
+uint64_t fnv1a(uint64_t hash, const char* data, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    hash ^= static_cast<uint8_t>(data[i]);
+    hash *= kFnvPrime;
+  }
+  return hash;
+}
+
+std::string hex16(uint64_t value) {
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+}  // namespace
+
+std::string fileChecksum(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open " + path + " to checksum it");
+  std::vector<char> buffer(1 << 20);
+  uint64_t hash = kFnvOffset;
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    hash = fnv1a(hash, buffer.data(), static_cast<size_t>(in.gcount()));
+  }
+  if (in.bad()) throw std::runtime_error("read error in " + path);
+  return hex16(hash);
+}
+
+std::vector<uint8_t> readFilePiece(const std::string& path, uint64_t offset, uint32_t max_bytes,
+                                   uint64_t* total_bytes) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  const auto size = static_cast<uint64_t>(in.tellg());
+  if (total_bytes) *total_bytes = size;
+  if (offset > size) {
+    throw std::out_of_range("offset " + std::to_string(offset) + " beyond the " +
+                            std::to_string(size) + " bytes of " + path);
+  }
+  std::vector<uint8_t> piece(static_cast<size_t>(std::min<uint64_t>(max_bytes, size - offset)));
+  in.seekg(static_cast<std::streamoff>(offset));
+  in.read(reinterpret_cast<char*>(piece.data()), static_cast<std::streamsize>(piece.size()));
+  if (!in) throw std::runtime_error("read error in " + path);
+  return piece;
+}
+
+BlobCache::BlobCache(std::string dir) : dir_(std::move(dir)) {
+  if (dir_.empty()) throw std::invalid_argument("the blob cache directory (work_dir) is empty");
+  fs::create_directories(dir_);
+}
+
+std::string BlobCache::pathFor(const std::string& checksum) const {
+  if (checksum.size() != 16 ||
+      checksum.find_first_not_of("0123456789abcdef") != std::string::npos) {
+    throw std::invalid_argument("blob checksum '" + checksum + "' is not 16 lowercase hex digits");
+  }
+  return (fs::path(dir_) / (checksum + ".blob")).string();
+}
+
+bool BlobCache::has(const std::string& checksum) const { return fs::exists(pathFor(checksum)); }
+
+std::string BlobCache::ensure(const std::string& checksum, uint64_t expected_bytes,
+                              const PieceFetcher& fetch) const {
+  const std::string path = pathFor(checksum);
+  if (fs::exists(path)) return path;
+  const std::string tmp = path + ".part" + std::to_string(::getpid());
+  try {
+    fs::create_directories(dir_);  // someone may have cleared the cache meanwhile
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    uint64_t offset = 0;
+    uint64_t total = expected_bytes;
+    while (offset < total) {
+      const auto piece = fetch(offset, &total);
+      if (piece.empty() && offset < total) {
+        throw std::runtime_error("blob " + checksum + ": empty piece at offset " +
+                                 std::to_string(offset) + " of " + std::to_string(total));
+      }
+      out.write(reinterpret_cast<const char*>(piece.data()),
+                static_cast<std::streamsize>(piece.size()));
+      offset += piece.size();
+    }
+    out.close();
+    if (!out) throw std::runtime_error("write error in " + tmp);
+    if (total != expected_bytes) {
+      throw std::runtime_error("blob " + checksum + " has " + std::to_string(total) +
+                               " bytes, the assignment said " + std::to_string(expected_bytes));
+    }
+    const std::string got = fileChecksum(tmp);
+    if (got != checksum) {
+      throw std::runtime_error("blob " + checksum + " arrived with checksum " + got);
+    }
+    fs::rename(tmp, path);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
+  return path;
+}
+
+}  // namespace ftncfm

@@ -1,0 +1,178 @@
+#include "ftncfm_influence/influence_results.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace ftncfm {
+namespace {
+
+using nlohmann::json;
+
+json toJson(const LissaSettings& s) {
+  return {{"depth", s.depth},
+          {"damping", s.damping},
+          {"minibatch_size", s.minibatch_size},
+          {"repeats", s.repeats},
+          {"scale", s.scale},
+          {"scale_margin", s.scale_margin},
+          {"power_iterations", s.power_iterations},
+          {"power_batch_size", s.power_batch_size},
+          {"hessian", s.hessian},
+          {"seed", s.seed}};
+}
+
+LissaSettings lissaFromJson(const json& j) {
+  LissaSettings s;
+  s.depth = j.at("depth");
+  s.damping = j.at("damping");
+  s.minibatch_size = j.at("minibatch_size");
+  s.repeats = j.at("repeats");
+  s.scale = j.at("scale");
+  s.scale_margin = j.at("scale_margin");
+  s.power_iterations = j.at("power_iterations");
+  s.power_batch_size = j.at("power_batch_size");
+  s.hessian = j.at("hessian");
+  s.seed = j.at("seed");
+  return s;
+}
+
+}  // namespace
+
+void writeInfluenceResults(const InfluenceResults& r, const std::string& path) {
+  json tasks = json::array();
+  for (const auto& t : r.tasks) {
+    tasks.push_back({{"task", t.task},
+                     {"validation_samples", t.validation_samples},
+                     {"scored_samples", t.scored_samples},
+                     {"scale", t.scale},
+                     {"damping", t.damping},
+                     {"effective_damping", t.effective_damping},
+                     {"lambda_max", t.lambda_max},
+                     {"final_residual", t.final_residual},
+                     {"seconds", t.seconds}});
+  }
+  json records = json::array();
+  for (const auto& row : r.records) {
+    records.push_back({{"id", row.id.str()},
+                       {"task", row.task},
+                       {"sample_index", row.sample_index},
+                       {"base_score", row.base_score},
+                       {"elite", row.elite},
+                       {"score_i", row.score_i},
+                       {"score_contrast", row.score_contrast},
+                       {"counterexample_template", row.counterexample_template},
+                       {"refined_weight", row.refined_weight},
+                       {"sampling_probability", row.sampling_probability},
+                       {"worker_id", row.worker_id}});
+  }
+  json shards = json::array();
+  for (const auto& s : r.shards) {
+    shards.push_back({{"id", s.id},
+                      {"task", s.task},
+                      {"begin", s.begin},
+                      {"end", s.end},
+                      {"attempts", s.attempts},
+                      {"scored_by", s.scored_by}});
+  }
+  const json doc = {{"format", "ftncfm_influence_results"},
+                    {"version", 1},
+                    {"dataset_id", r.dataset_id},
+                    {"model_id", r.model_id},
+                    {"dataset_path", r.dataset_path},
+                    {"model_path", r.model_path},
+                    {"chunk_size", r.chunk_size},
+                    {"chunks_per_shard", r.chunks_per_shard},
+                    {"elite_fraction", r.elite_fraction},
+                    {"lissa", toJson(r.lissa)},
+                    {"seconds", r.seconds},
+                    {"tasks", tasks},
+                    {"shards", shards},
+                    {"records", records}};
+
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  const fs::path tmp = target.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp);
+    // nlohmann writes doubles in shortest round-trip form: a score read back is the same double.
+    out << doc.dump(1);
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw std::runtime_error("cannot write influence results to " + tmp.string());
+    }
+  }
+  fs::rename(tmp, target);
+}
+
+InfluenceResults readInfluenceResults(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open influence results " + path);
+  try {
+    const json doc = json::parse(in);
+    if (doc.value("format", "") != "ftncfm_influence_results") {
+      throw std::runtime_error("not an influence results file");
+    }
+    InfluenceResults r;
+    r.dataset_id = doc.at("dataset_id");
+    r.model_id = doc.at("model_id");
+    r.dataset_path = doc.at("dataset_path");
+    r.model_path = doc.at("model_path");
+    r.chunk_size = doc.at("chunk_size");
+    r.chunks_per_shard = doc.at("chunks_per_shard");
+    r.elite_fraction = doc.at("elite_fraction");
+    r.lissa = lissaFromJson(doc.at("lissa"));
+    r.seconds = doc.at("seconds");
+    for (const auto& t : doc.at("tasks")) {
+      TaskSolution s;
+      s.task = t.at("task");
+      s.validation_samples = t.at("validation_samples");
+      s.scored_samples = t.at("scored_samples");
+      s.scale = t.at("scale");
+      s.damping = t.at("damping");
+      s.effective_damping = t.at("effective_damping");
+      s.lambda_max = t.at("lambda_max");
+      s.final_residual = t.at("final_residual");
+      s.seconds = t.at("seconds");
+      r.tasks.push_back(std::move(s));
+    }
+    for (const auto& s : doc.at("shards")) {
+      ShardLog log;
+      log.id = s.at("id");
+      log.task = s.at("task");
+      log.begin = s.at("begin");
+      log.end = s.at("end");
+      log.attempts = s.at("attempts").get<std::vector<std::string>>();
+      log.scored_by = s.at("scored_by");
+      r.shards.push_back(std::move(log));
+    }
+    for (const auto& j : doc.at("records")) {
+      InfluenceRow row;
+      row.id = SampleId::parse(j.at("id"));
+      row.task = j.at("task");
+      row.sample_index = j.at("sample_index");
+      row.base_score = j.at("base_score");
+      row.elite = j.at("elite");
+      row.score_i = j.at("score_i");
+      row.score_contrast = j.at("score_contrast");
+      row.counterexample_template = j.at("counterexample_template");
+      row.refined_weight = j.at("refined_weight");
+      row.sampling_probability = j.at("sampling_probability");
+      row.worker_id = j.at("worker_id");
+      r.records.push_back(std::move(row));
+    }
+    return r;
+  } catch (const nlohmann::json::exception& err) {
+    throw std::runtime_error("influence results " + path + ": " + err.what());
+  } catch (const std::runtime_error& err) {
+    throw std::runtime_error("influence results " + path + ": " + err.what());
+  }
+}
+
+}  // namespace ftncfm

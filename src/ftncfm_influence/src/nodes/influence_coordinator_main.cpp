@@ -1,0 +1,20 @@
+// Influence coordinator node: see influence_coordinator.h and config/influence_coordinator.yaml.
+#include <ros/ros.h>
+
+#include "ftncfm_influence/influence_coordinator.h"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "influence_coordinator");
+  ros::NodeHandle private_nh("~");
+  try {
+    ftncfm::InfluenceCoordinator coordinator(
+        private_nh, ftncfm::InfluenceCoordinatorParams::loadFromROS(private_nh));
+    ros::AsyncSpinner spinner(2);  // blob downloads do not hold up heartbeats and shard requests
+    spinner.start();
+    ros::waitForShutdown();
+  } catch (const std::exception& err) {
+    ROS_FATAL_STREAM("influence_coordinator: " << err.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,20 @@
+// Influence worker node: see influence_worker.h and config/influence_worker.yaml.
+#include <ros/ros.h>
+
+#include "ftncfm_influence/influence_worker.h"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "influence_worker");
+  ros::NodeHandle private_nh("~");
+  try {
+    ftncfm::InfluenceWorker worker(private_nh,
+                                   ftncfm::InfluenceWorkerParams::loadFromROS(private_nh));
+    ros::AsyncSpinner spinner(1);  // heartbeats keep flowing while run() scores
+    spinner.start();
+    worker.run();
+  } catch (const std::exception& err) {
+    ROS_FATAL_STREAM("influence_worker: " << err.what());
+    return 1;
+  }
+  return 0;
+}

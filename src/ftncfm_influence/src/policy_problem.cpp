@@ -1,0 +1,66 @@
+#include "ftncfm_influence/policy_problem.h"
+
+#include <ATen/ATen.h>
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "ftncfm_core/policy_net.h"
+
+namespace ftncfm {
+namespace {
+
+std::vector<size_t> toSampleIndices(const at::Tensor& idx, size_t n) {
+  const auto flat = idx.to(at::kLong).contiguous();
+  const int64_t* data = flat.data_ptr<int64_t>();
+  std::vector<size_t> out(static_cast<size_t>(flat.numel()));
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (data[i] < 0 || static_cast<size_t>(data[i]) >= n) {
+      throw std::out_of_range("policy problem: sample index " + std::to_string(data[i]) +
+                              " outside the data set of " + std::to_string(n) + " samples");
+    }
+    out[i] = static_cast<size_t>(data[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+influence::RegressionProblem makePolicyProblem(PolicyModel& model, const Dataset& data) {
+  PolicyNetImpl& net = model.net();
+  net.eval();
+  const BatchEncoder& encoder = model.encoder();
+  const size_t action_dim = static_cast<size_t>(encoder.config().action_dim);
+
+  // Normalized actions of every sample, once: targets are then an index_select, and the encoder
+  // (image decoding) runs only in predict. Same Normalizer::normalize as BatchEncoder::encode.
+  auto targets = at::empty(
+      {static_cast<int64_t>(data.samples.size()), static_cast<int64_t>(action_dim)}, at::kFloat);
+  float* target_data = targets.data_ptr<float>();
+  for (size_t i = 0; i < data.samples.size(); ++i) {
+    const Sample& sample = data.samples[i];
+    if (sample.action.size() != action_dim) {
+      throw std::invalid_argument("sample " + sample.id.str() + " has an action of " +
+                                  std::to_string(sample.action.size()) +
+                                  " entries, the model expects " + std::to_string(action_dim));
+    }
+    const auto normalized = encoder.actionNormalizer().normalize(sample.action);
+    std::memcpy(target_data + i * action_dim, normalized.data(), action_dim * sizeof(float));
+  }
+
+  influence::RegressionProblem problem;
+  for (const auto& p : net.parameters()) problem.params.push_back(p);
+  problem.size = static_cast<int64_t>(data.samples.size());
+  problem.l2 = 0.0;  // AdamW's decoupled weight decay is not part of the loss
+  problem.predict = [&net, &encoder, &data](const at::Tensor& idx) {
+    return net.forward(encoder.encode(data, toSampleIndices(idx, data.samples.size())));
+  };
+  problem.target = [targets, n = data.samples.size()](const at::Tensor& idx) {
+    toSampleIndices(idx, n);  // range check with the same message as predict
+    return targets.index_select(0, idx.to(at::kLong));
+  };
+  return problem;
+}
+
+}  // namespace ftncfm

@@ -1,0 +1,64 @@
+// What the node tests share: the tiny fixture files, the goal that matches the test configuration
+// (test/influence_coordinator_test.yaml), its single-process reference, and an action client.
+#pragma once
+
+#include <actionlib/client/simple_action_client.h>
+#include <ftncfm_msgs/ScoreInfluenceAction.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ftncfm_influence/influence_job.h"
+#include "influence_test_data.h"
+
+namespace ftncfm::test {
+
+using ScoreClient = actionlib::SimpleActionClient<ftncfm_msgs::ScoreInfluenceAction>;
+
+inline std::string scratchDir(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("ftncfm_" + name + "_" + std::to_string(::getpid())))
+      .string();
+}
+
+// The goal whose job equals tinyJobParams(files) under the test configuration.
+inline ftncfm_msgs::ScoreInfluenceGoal tinyGoal(const InfluenceFixtureFiles& files,
+                                                const std::string& output_path) {
+  const InfluenceJobParams p = tinyJobParams(files);
+  ftncfm_msgs::ScoreInfluenceGoal goal;
+  goal.dataset_path = files.dataset_path;
+  goal.model_path = files.model_path;
+  goal.depth = static_cast<uint32_t>(p.lissa.depth);
+  goal.minibatch = static_cast<uint32_t>(p.lissa.minibatch_size);
+  goal.seed = static_cast<uint32_t>(p.lissa.seed);
+  goal.output_path = output_path;
+  return goal;
+}
+
+inline std::vector<double> referenceScores(const InfluenceFixtureFiles& files) {
+  InfluenceScoringJob job(tinyJobParams(files), {}, CancelToken());
+  job.scoreAllLocally("reference", CancelToken());
+  std::vector<double> scores;
+  for (const auto& row : job.results(0).records) scores.push_back(row.base_score);
+  return scores;
+}
+
+inline std::vector<double> scoresOf(const InfluenceResults& results) {
+  std::vector<double> scores;
+  for (const auto& row : results.records) scores.push_back(row.base_score);
+  return scores;
+}
+
+inline int runNodeTests(int argc, char** argv, const std::string& name) {
+  ros::init(argc, argv, name);
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}
+
+}  // namespace ftncfm::test

@@ -1,0 +1,123 @@
+// A worker crashing in the middle of its shard, a cancelled goal and a bad goal.
+#include <ftncfm_msgs/PipelineStatus.h>
+
+#include <algorithm>
+#include <mutex>
+#include <set>
+
+#include "influence_node_client.h"
+
+namespace ftncfm {
+namespace {
+
+namespace fs = std::filesystem;
+
+class InfluenceFaults : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = test::scratchDir("influence_faults");
+    files_ = test::writeInfluenceFixture(dir_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  void SetUp() override { ASSERT_TRUE(client_.waitForServer(ros::Duration(20.0))); }
+
+  test::ScoreClient client_{"/influence_coordinator/score_influence", true};
+  static std::string dir_;
+  static test::InfluenceFixtureFiles files_;
+};
+std::string InfluenceFaults::dir_;
+test::InfluenceFixtureFiles InfluenceFaults::files_;
+
+// Runs first (gtest keeps the order of definition), while influence_worker_dies is still alive.
+TEST_F(InfluenceFaults, ShardOfAWorkerThatDiesMidShardIsReassignedAndScoredOnce) {
+  const std::string output = dir_ + "/reassigned/influence.json";
+  client_.sendGoal(test::tinyGoal(files_, output));
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(40.0)));
+  const auto result = client_.getResult();
+  ASSERT_TRUE(result->success) << result->error;
+
+  const InfluenceResults saved = readInfluenceResults(output);
+  EXPECT_EQ(test::scoresOf(saved), test::referenceScores(files_));  // nothing lost or doubled
+  std::set<uint32_t> seen;
+  for (const auto& row : saved.records) {
+    EXPECT_TRUE(seen.insert(row.sample_index).second) << "sample scored twice";
+  }
+  EXPECT_EQ(seen.size(), saved.records.size());
+
+  // The crashed worker held a shard it never finished; another worker scored it.
+  bool reassigned = false;
+  for (const auto& shard : saved.shards) {
+    ASSERT_FALSE(shard.attempts.empty());
+    if (shard.attempts.front() == "influence_worker_dies" && shard.attempts.size() > 1) {
+      reassigned = true;
+      EXPECT_EQ(shard.scored_by, "influence_worker_slow");
+    }
+  }
+  EXPECT_TRUE(reassigned) << "influence_worker_dies never held a shard it could not finish";
+  // Every record names the worker whose result of its shard was used.
+  size_t position = 0;
+  for (const auto& shard : saved.shards) {
+    for (uint32_t k = shard.begin; k < shard.end; ++k, ++position) {
+      ASSERT_LT(position, saved.records.size());
+      EXPECT_EQ(saved.records[position].worker_id, shard.scored_by);
+    }
+  }
+}
+
+TEST_F(InfluenceFaults, CancelLeavesNoResultsFile) {
+  ros::NodeHandle nh;
+  std::mutex mutex;
+  uint8_t status = 255;
+  auto status_sub = nh.subscribe<ftncfm_msgs::PipelineStatus>(
+      "/influence_coordinator/score_influence/status_summary", 5,
+      [&](const ftncfm_msgs::PipelineStatus::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        status = msg->state;
+      });
+  bool scoring = false;
+  const std::string out_dir = dir_ + "/cancelled";
+  client_.sendGoal(test::tinyGoal(files_, out_dir + "/influence.json"),
+                   test::ScoreClient::SimpleDoneCallback(),
+                   test::ScoreClient::SimpleActiveCallback(),
+                   [&](const ftncfm_msgs::ScoreInfluenceFeedbackConstPtr& f) {
+                     std::lock_guard<std::mutex> lock(mutex);
+                     scoring |= f->progress.stage == "scoring";
+                   });
+  const ros::Time until = ros::Time::now() + ros::Duration(20.0);
+  while (ros::Time::now() < until) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (scoring) break;
+    }
+    ros::Duration(0.02).sleep();
+  }
+  ASSERT_TRUE(scoring) << "no scoring feedback before the deadline";
+  client_.cancelGoal();
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(20.0)));
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::PREEMPTED);
+  EXPECT_FALSE(client_.getResult()->success);
+  EXPECT_FALSE(fs::exists(out_dir + "/influence.json"));
+  if (fs::exists(out_dir)) {
+    EXPECT_TRUE(fs::is_empty(out_dir)) << "temporary file left behind";
+  }
+  ros::Duration(0.3).sleep();
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(status, ftncfm_msgs::PipelineStatus::CANCELLED);
+}
+
+TEST_F(InfluenceFaults, UnknownTaskAbortsWithItsName) {
+  auto goal = test::tinyGoal(files_, dir_ + "/bad/influence.json");
+  goal.tasks = {"no_such_task"};
+  client_.sendGoal(goal);
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(20.0)));
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_NE(client_.getResult()->error.find("no_such_task"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ + "/bad/influence.json"));
+}
+
+}  // namespace
+}  // namespace ftncfm
+
+int main(int argc, char** argv) {
+  return ftncfm::test::runNodeTests(argc, argv, "test_influence_faults");
+}

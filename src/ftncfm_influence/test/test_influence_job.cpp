@@ -1,0 +1,215 @@
+// The ROS-free Stage 1 job: shard layout independent of the number of workers, first result
+// wins, timed-out shards are reassigned, results survive a JSON round trip, blobs are verified.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_influence/influence_blob.h"
+#include "ftncfm_influence/influence_job.h"
+#include "influence_test_data.h"
+
+namespace ftncfm {
+namespace {
+
+namespace fs = std::filesystem;
+
+class InfluenceJobTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = (fs::temp_directory_path() / ("ftncfm_influence_job_" + std::to_string(::getpid())))
+               .string();
+    files_ = test::writeInfluenceFixture(dir_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  static std::vector<double> scoresOf(const InfluenceResults& r) {
+    std::vector<double> s;
+    for (const auto& row : r.records) s.push_back(row.base_score);
+    return s;
+  }
+
+  static std::string dir_;
+  static test::InfluenceFixtureFiles files_;
+};
+std::string InfluenceJobTest::dir_;
+test::InfluenceFixtureFiles InfluenceJobTest::files_;
+
+TEST(ShardSchedulerTest, ReassignsSilentWorkersAndAcceptsOneResultPerShard) {
+  ShardScheduler s(3, 1.0);
+  EXPECT_EQ(s.assign("a", 0.0), 0u);
+  EXPECT_EQ(s.assign("b", 0.0), 1u);
+  EXPECT_EQ(s.assign("c", 0.0), 2u);
+  EXPECT_FALSE(s.assign("d", 0.0).has_value());  // all held
+  s.heartbeat("a", 0.9);
+  s.heartbeat("b", 0.9);
+  EXPECT_EQ(s.expire(1.5), std::vector<uint32_t>{2});  // c silent for 1.5 s
+  EXPECT_EQ(s.assign("d", 1.5), 2u);
+  EXPECT_EQ(s.reassignments(), 1u);
+  EXPECT_EQ(s.attempts(2), (std::vector<std::string>{"c", "d"}));
+  EXPECT_TRUE(s.complete(2, "c"));   // the late original result still counts, once
+  EXPECT_FALSE(s.complete(2, "d"));  // the duplicate is dropped
+  EXPECT_EQ(s.scoredBy(2), "c");
+  // A worker asking again while holding a shard gave it up (restart): it is freed first.
+  EXPECT_EQ(s.assign("a", 2.0), 0u);
+  EXPECT_EQ(s.attempts(0), (std::vector<std::string>{"a", "a"}));
+  EXPECT_TRUE(s.complete(0, "a"));
+  EXPECT_TRUE(s.complete(1, "b"));
+  EXPECT_TRUE(s.done());
+  EXPECT_THROW(s.complete(3, "a"), std::out_of_range);
+}
+
+TEST_F(InfluenceJobTest, ScoresDoNotDependOnWorkersOrShardOrder) {
+  InfluenceScoringJob local(test::tinyJobParams(files_), {}, CancelToken());
+  ASSERT_EQ(local.tasks().size(), 2u);
+  ASSERT_EQ(local.shards().size(), 6u);  // 18 training samples per task, shards of 8
+  local.scoreAllLocally("local", CancelToken());
+  const InfluenceResults reference = local.results(0.0);
+
+  // Three "workers" finishing the shards in reverse order, one of them twice (duplicate).
+  InfluenceScoringJob distributed(test::tinyJobParams(files_), {}, CancelToken());
+  const std::vector<std::string> workers = {"w0", "w1", "w2"};
+  for (size_t k = distributed.shards().size(); k-- > 0;) {
+    const auto id = static_cast<uint32_t>(k);
+    EXPECT_TRUE(distributed.acceptResult(id, distributed.scoreShard(id), workers[k % 3]));
+  }
+  EXPECT_FALSE(distributed.acceptResult(0, distributed.scoreShard(0), "late"));
+  ASSERT_TRUE(distributed.complete());
+  const InfluenceResults merged = distributed.results(0.0);
+
+  EXPECT_EQ(scoresOf(merged), scoresOf(reference));  // bit for bit
+  ASSERT_EQ(merged.records.size(), 36u);
+  std::set<uint32_t> seen;
+  for (const auto& row : merged.records) {
+    EXPECT_TRUE(seen.insert(row.sample_index).second) << "sample scored twice";
+    EXPECT_NE(row.worker_id, "late");
+  }
+  const Dataset data = loadDatasetCache(files_.dataset_path);
+  EXPECT_EQ(seen, std::set<uint32_t>(data.train_indices.begin(), data.train_indices.end()));
+  for (size_t s = 0; s < merged.shards.size(); ++s) {
+    EXPECT_EQ(merged.shards[s].scored_by, workers[s % 3]);
+  }
+  // One elite per task (round(0.05 * 18) = 1), the task's best score.
+  for (const char* task : {"task_a", "task_b"}) {
+    double best = -1e300;
+    int elites = 0;
+    for (const auto& row : merged.records) {
+      if (row.task != task) continue;
+      best = std::max(best, row.base_score);
+      elites += row.elite;
+    }
+    EXPECT_EQ(elites, 1);
+    for (const auto& row : merged.records) {
+      if (row.task == task && row.elite) {
+        EXPECT_EQ(row.base_score, best);
+      }
+    }
+  }
+}
+
+TEST_F(InfluenceJobTest, ShardSizeIsBitwiseFreeAndChunkSizeChangesOnlyRoundOff) {
+  auto one = test::tinyJobParams(files_);
+  one.chunks_per_shard = 1;
+  InfluenceScoringJob small_shards(one, {}, CancelToken());
+  small_shards.scoreAllLocally("a", CancelToken());
+  InfluenceScoringJob reference(test::tinyJobParams(files_), {}, CancelToken());
+  reference.scoreAllLocally("a", CancelToken());
+  const auto ref = scoresOf(reference.results(0));
+  EXPECT_EQ(scoresOf(small_shards.results(0)), ref);
+
+  auto other_grid = test::tinyJobParams(files_);
+  other_grid.chunk_size = 3;
+  InfluenceScoringJob regridded(other_grid, {}, CancelToken());
+  regridded.scoreAllLocally("a", CancelToken());
+  const auto moved = scoresOf(regridded.results(0));
+  ASSERT_EQ(moved.size(), ref.size());
+  double largest = 0;
+  for (double v : ref) largest = std::max(largest, std::abs(v));
+  ASSERT_GT(largest, 0);
+  for (size_t i = 0; i < ref.size(); ++i) EXPECT_NEAR(moved[i], ref[i], 1e-6 * largest);
+}
+
+TEST_F(InfluenceJobTest, ResultsFileRoundTripsExactly) {
+  InfluenceScoringJob job(test::tinyJobParams(files_), {}, CancelToken());
+  job.scoreAllLocally("a", CancelToken());
+  const InfluenceResults r = job.results(1.5);
+  const std::string path = dir_ + "/out/results.json";
+  writeInfluenceResults(r, path);
+  const InfluenceResults back = readInfluenceResults(path);
+  EXPECT_EQ(scoresOf(back), scoresOf(r));
+  EXPECT_EQ(back.dataset_id, r.dataset_id);
+  EXPECT_EQ(back.model_id, fileChecksum(files_.model_path));
+  ASSERT_EQ(back.records.size(), r.records.size());
+  EXPECT_EQ(back.records[3].id, r.records[3].id);
+  EXPECT_EQ(back.records[3].worker_id, "a");
+  EXPECT_EQ(back.shards.size(), r.shards.size());
+  EXPECT_EQ(back.tasks.size(), 2u);
+  EXPECT_EQ(back.lissa.depth, 8);
+  for (const auto& entry : fs::directory_iterator(dir_ + "/out")) {
+    EXPECT_EQ(entry.path().filename(), "results.json") << "temporary file left behind";
+  }
+}
+
+TEST_F(InfluenceJobTest, BadRequestsAreClearErrors) {
+  auto unknown = test::tinyJobParams(files_);
+  unknown.tasks = {"task_z"};
+  try {
+    InfluenceScoringJob job(unknown, {}, CancelToken());
+    FAIL() << "unknown task accepted";
+  } catch (const std::invalid_argument& err) {
+    EXPECT_NE(std::string(err.what()).find("task_z"), std::string::npos);
+  }
+
+  Dataset data = test::tinyInfluenceDataset();
+  for (Sample& s : data.samples) {
+    if (s.id.episode == 0) s.task = "task_c";  // training samples only, no validation episode
+  }
+  auto no_validation = test::tinyJobParams(files_);
+  no_validation.dataset_path = dir_ + "/no_validation.ftncfmds";
+  saveDatasetCache(data, no_validation.dataset_path);
+  try {
+    InfluenceScoringJob job(no_validation, {}, CancelToken());
+    FAIL() << "task without validation samples accepted";
+  } catch (const std::invalid_argument& err) {
+    EXPECT_NE(std::string(err.what()).find("task_c"), std::string::npos);
+  }
+
+  CancelToken cancelled;
+  cancelled.cancel();
+  EXPECT_THROW(InfluenceScoringJob(test::tinyJobParams(files_), {}, cancelled), Cancelled);
+
+  InfluenceScoringJob job(test::tinyJobParams(files_), {}, CancelToken());
+  EXPECT_THROW(job.acceptResult(0, {1.0}, "a"), std::invalid_argument);  // wrong size
+  EXPECT_THROW(job.acceptResult(99, {}, "a"), std::invalid_argument);
+  EXPECT_THROW(job.results(0), std::logic_error);
+}
+
+TEST_F(InfluenceJobTest, BlobCacheVerifiesWhatItFetches) {
+  const std::string checksum = fileChecksum(files_.model_path);
+  const uint64_t bytes = fs::file_size(files_.model_path);
+  const BlobCache cache(dir_ + "/cache");
+  int calls = 0;
+  const auto from_file = [&](uint64_t offset, uint64_t* total) {
+    ++calls;
+    return readFilePiece(files_.model_path, offset, 4096, total);
+  };
+  EXPECT_FALSE(cache.has(checksum));
+  const std::string path = cache.ensure(checksum, bytes, from_file);
+  EXPECT_EQ(fileChecksum(path), checksum);
+  EXPECT_EQ(calls, static_cast<int>((bytes + 4095) / 4096));
+  cache.ensure(checksum, bytes, from_file);  // cached: no further calls
+  EXPECT_EQ(calls, static_cast<int>((bytes + 4095) / 4096));
+
+  const std::string wrong = "0123456789abcdef";
+  EXPECT_THROW(cache.ensure(wrong, bytes, from_file), std::runtime_error);
+  EXPECT_FALSE(cache.has(wrong));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ + "/cache"), fs::directory_iterator()), 1);
+  EXPECT_THROW(cache.pathFor("../etc/passwd"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ftncfm
