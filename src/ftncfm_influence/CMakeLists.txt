@@ -123,6 +123,8 @@ if(CATKIN_ENABLE_TESTING)
   # A tiny data set cache and a freshly initialized policy checkpoint, made by the tests themselves.
   add_library(ftncfm_influence_test_data test/influence_test_data.cpp)
   target_link_libraries(ftncfm_influence_test_data ftncfm_influence_job)
+  add_executable(make_influence_fixture test/make_influence_fixture.cpp)
+  target_link_libraries(make_influence_fixture ftncfm_influence_test_data)
 
   catkin_add_gtest(test_influence_job test/test_influence_job.cpp)
   target_link_libraries(test_influence_job ftncfm_influence_test_data gtest_main)

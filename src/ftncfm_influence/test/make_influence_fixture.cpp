@@ -1,0 +1,15 @@
+// Writes the tiny influence fixture (toy data set cache + fresh guide checkpoint) into a directory,
+// for scripts that test the nodes outside gtest (test/two_hosts_netns.sh).
+#include <iostream>
+
+#include "influence_test_data.h"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: make_influence_fixture DIR\n";
+    return 2;
+  }
+  const auto files = ftncfm::test::writeInfluenceFixture(argv[1]);
+  std::cout << files.dataset_path << "\n" << files.model_path << "\n";
+  return 0;
+}
