@@ -55,8 +55,6 @@ target_link_libraries(ftncfm_policy_controls PUBLIC ftncfm_sim PRIVATE ${OpenCV_
 add_executable(ftncfm_evaluate src/tools/evaluate_main.cpp)
 target_link_libraries(ftncfm_evaluate ftncfm_policy_controls ftncfm_models
   nlohmann_json::nlohmann_json)
-add_executable(sim_bench src/tools/sim_bench.cpp)
-target_link_libraries(sim_bench ftncfm_sim nlohmann_json::nlohmann_json)
 add_executable(sim_montage src/tools/sim_montage.cpp)
 target_include_directories(sim_montage SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(sim_montage ftncfm_sim ${OpenCV_LIBS})
@@ -65,7 +63,7 @@ install(TARGETS ftncfm_sim ftncfm_policy_controls
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS ftncfm_evaluate sim_bench sim_montage
+install(TARGETS ftncfm_evaluate sim_montage
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
@@ -92,6 +90,9 @@ add_dependencies(ftncfm_recorder ${catkin_EXPORTED_TARGETS})
 
 add_executable(record_demos_node src/nodes/record_demos_node.cpp src/nodes/record_demos_server.cpp)
 target_link_libraries(record_demos_node ftncfm_recorder)
+# sim_bench times the recorder's episodes (rollout + bag), so it lives with the recorder.
+add_executable(sim_bench src/tools/sim_bench.cpp)
+target_link_libraries(sim_bench ftncfm_recorder nlohmann_json::nlohmann_json)
 add_executable(ftncfm_record src/tools/record_main.cpp)
 target_link_libraries(ftncfm_record ftncfm_recorder)
 
@@ -99,7 +100,7 @@ install(TARGETS ftncfm_recorder
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS record_demos_node ftncfm_record RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS record_demos_node ftncfm_record sim_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
