@@ -97,7 +97,6 @@ add_library(ftncfm_influence_job
   src/influence_blob.cpp
   src/influence_job.cpp)
 target_include_directories(ftncfm_influence_job PUBLIC include)
-target_include_directories(ftncfm_influence_job SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(ftncfm_influence_job ftncfm_lissa ftncfm_models nlohmann_json::nlohmann_json)
 
 add_library(ftncfm_influence_nodes
@@ -110,6 +109,9 @@ add_executable(influence_coordinator src/nodes/influence_coordinator_main.cpp)
 target_link_libraries(influence_coordinator ftncfm_influence_nodes)
 add_executable(influence_worker src/nodes/influence_worker_main.cpp)
 target_link_libraries(influence_worker ftncfm_influence_nodes)
+foreach(ros_target ftncfm_influence_nodes influence_coordinator influence_worker)
+  target_include_directories(${ros_target} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+endforeach()
 
 install(TARGETS ftncfm_influence_job ftncfm_influence_nodes
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -125,6 +127,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(ftncfm_influence_test_data ftncfm_influence_job)
   add_executable(make_influence_fixture test/make_influence_fixture.cpp)
   target_link_libraries(make_influence_fixture ftncfm_influence_test_data)
+  install(TARGETS ftncfm_influence_test_data make_influence_fixture
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
   catkin_add_gtest(test_influence_job test/test_influence_job.cpp)
   target_link_libraries(test_influence_job ftncfm_influence_test_data gtest_main)
@@ -143,4 +149,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_influence_faults ftncfm_influence_test_data ${catkin_LIBRARIES})
   add_dependencies(test_influence_faults ${catkin_EXPORTED_TARGETS} influence_coordinator
     influence_worker)
+  foreach(ros_test test_influence_nodes test_influence_faults)
+    target_include_directories(${ros_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  endforeach()
 endif()
