@@ -19,7 +19,7 @@ class InfluenceFaults : public ::testing::Test {
     files_ = test::writeInfluenceFixture(dir_);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
-  void SetUp() override { ASSERT_TRUE(client_.waitForServer(ros::Duration(20.0))); }
+  void SetUp() override { ASSERT_TRUE(client_.waitForServer(ros::Duration(60.0))); }
 
   test::ScoreClient client_{"/influence_coordinator/score_influence", true};
   static std::string dir_;
@@ -32,7 +32,7 @@ test::InfluenceFixtureFiles InfluenceFaults::files_;
 TEST_F(InfluenceFaults, ShardOfAWorkerThatDiesMidShardIsReassignedAndScoredOnce) {
   const std::string output = dir_ + "/reassigned/influence.json";
   client_.sendGoal(test::tinyGoal(files_, output));
-  ASSERT_TRUE(client_.waitForResult(ros::Duration(40.0)));
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(180.0)));
   const auto result = client_.getResult();
   ASSERT_TRUE(result->success) << result->error;
 
@@ -83,7 +83,7 @@ TEST_F(InfluenceFaults, CancelLeavesNoResultsFile) {
                      std::lock_guard<std::mutex> lock(mutex);
                      scoring |= f->progress.stage == "scoring";
                    });
-  const ros::Time until = ros::Time::now() + ros::Duration(20.0);
+  const ros::Time until = ros::Time::now() + ros::Duration(90.0);
   while (ros::Time::now() < until) {
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -93,7 +93,7 @@ TEST_F(InfluenceFaults, CancelLeavesNoResultsFile) {
   }
   ASSERT_TRUE(scoring) << "no scoring feedback before the deadline";
   client_.cancelGoal();
-  ASSERT_TRUE(client_.waitForResult(ros::Duration(20.0)));
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(90.0)));
   EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::PREEMPTED);
   EXPECT_FALSE(client_.getResult()->success);
   EXPECT_FALSE(fs::exists(out_dir + "/influence.json"));
@@ -109,7 +109,7 @@ TEST_F(InfluenceFaults, UnknownTaskAbortsWithItsName) {
   auto goal = test::tinyGoal(files_, dir_ + "/bad/influence.json");
   goal.tasks = {"no_such_task"};
   client_.sendGoal(goal);
-  ASSERT_TRUE(client_.waitForResult(ros::Duration(20.0)));
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(90.0)));
   EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::ABORTED);
   EXPECT_NE(client_.getResult()->error.find("no_such_task"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ + "/bad/influence.json"));

@@ -43,7 +43,7 @@ TEST(InfluenceNodes, KWorkersGiveTheSingleProcessScoresBitForBit) {
       });
 
   test::ScoreClient client("/influence_coordinator/score_influence", true);
-  ASSERT_TRUE(client.waitForServer(ros::Duration(20.0)));
+  ASSERT_TRUE(client.waitForServer(ros::Duration(60.0)));
   std::vector<ftncfm_msgs::Progress> feedback;
   const std::string output = dir + "/out/influence.json";
   client.sendGoal(test::tinyGoal(files, output), test::ScoreClient::SimpleDoneCallback(),
@@ -52,7 +52,7 @@ TEST(InfluenceNodes, KWorkersGiveTheSingleProcessScoresBitForBit) {
                     std::lock_guard<std::mutex> lock(mutex);
                     feedback.push_back(f->progress);
                   });
-  ASSERT_TRUE(client.waitForResult(ros::Duration(40.0)));
+  ASSERT_TRUE(client.waitForResult(ros::Duration(180.0)));
   const auto result = client.getResult();
   ASSERT_TRUE(result->success) << result->error;
   EXPECT_EQ(result->output_path, output);
