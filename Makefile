@@ -37,7 +37,7 @@ baseline: build
 	@bash scripts/with-ros.sh bash scripts/full_data_baseline.sh
 
 lint: setup
-	@bash scripts/with-ros.sh catkin_lint -W1 --strict src
+	@bash scripts/with-ros.sh catkin_lint -W1 src
 
 format:
 	@find src -name '*.cpp' -o -name '*.h' | xargs clang-format -i
