@@ -21,7 +21,15 @@ TEST(InfluenceNodes, KWorkersGiveTheSingleProcessScoresBitForBit) {
   std::string work_root;
   ASSERT_TRUE(pnh.getParam("workers", workers));
   ASSERT_TRUE(pnh.getParam("work_root", work_root));
-  fs::remove_all(work_root);  // workers fetch only once a shard is assigned: force a fresh fetch
+  // Workers fetch only once a shard is assigned: start from empty caches to force a fresh fetch.
+  // Workers starting up may create their directories meanwhile, so removal is retried.
+  std::error_code removed;
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    fs::remove_all(work_root, removed);
+    if (!removed) break;
+    ros::WallDuration(0.1).sleep();
+  }
+  ASSERT_FALSE(removed) << "cannot empty " << work_root << ": " << removed.message();
 
   const std::string dir = test::scratchDir("influence_nodes");
   const auto files = test::writeInfluenceFixture(dir);
