@@ -49,7 +49,7 @@ target_link_libraries(ftncfm_sim PUBLIC mujoco::mujoco ${ftncfm_core_LIBRARIES}
 # ingest_resize_policy.cpp resizes closed-loop images as ingest resized the training images.
 add_library(ftncfm_policy_controls src/control_policies.cpp src/ingest_resize_policy.cpp)
 target_include_directories(ftncfm_policy_controls SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(ftncfm_policy_controls PUBLIC ftncfm_sim PRIVATE ${OpenCV_LIBS})
+target_link_libraries(ftncfm_policy_controls PUBLIC ftncfm_sim PRIVATE ftncfm_image)
 
 # Commands: closed-loop evaluation, the throughput bench, the documentation pictures.
 add_executable(ftncfm_evaluate src/tools/evaluate_main.cpp)
@@ -76,7 +76,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_control_policies test/test_control_policies.cpp)
   target_link_libraries(test_control_policies ftncfm_policy_controls gtest_main)
   catkin_add_gtest(test_ingest_resize_policy test/test_ingest_resize_policy.cpp)
-  target_link_libraries(test_ingest_resize_policy ftncfm_policy_controls gtest_main)
+  target_link_libraries(test_ingest_resize_policy ftncfm_policy_controls ftncfm_image gtest_main)
 endif()
 
 # --- ROS nodes (lead) ---

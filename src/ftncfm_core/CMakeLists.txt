@@ -7,6 +7,7 @@ add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED)
 find_package(Torch REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 # Only the Torch-free library is exported through catkin_LIBRARIES, so packages that do not train
 # (ftncfm_ros, the recorder) never link LibTorch. Packages that need the models link the target
@@ -14,6 +15,12 @@ find_package(Torch REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ftncfm_core)
+
+# The shared image resize (OpenCV), used by ingest and by evaluation; linked by target name.
+add_library(ftncfm_image src/image_resize.cpp)
+target_include_directories(ftncfm_image PUBLIC include)
+target_include_directories(ftncfm_image SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ftncfm_image PUBLIC ftncfm_core PRIVATE ${OpenCV_LIBS})
 
 # ROS-free and Torch-free: the schema and interfaces every package includes.
 add_library(ftncfm_core src/sample.cpp src/dataset_cache.cpp)
@@ -38,7 +45,7 @@ install(TARGETS ftncfm_models
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS ftncfm_train train_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS ftncfm_core
+install(TARGETS ftncfm_core ftncfm_image
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

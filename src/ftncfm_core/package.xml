@@ -10,5 +10,6 @@
   <!-- Models and training (ftncfm_models): LibTorch from Debian's libtorch-dev. -->
   <depend>libtorch-dev</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
+  <depend>opencv</depend>
   <test_depend>rosunit</test_depend>
 </package>

@@ -32,7 +32,7 @@ add_library(ftncfm_ingest
   src/validation_split.cpp)
 target_include_directories(ftncfm_ingest PUBLIC include)
 target_include_directories(ftncfm_ingest SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(ftncfm_ingest ${catkin_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+target_link_libraries(ftncfm_ingest ftncfm_image ${catkin_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 add_dependencies(ftncfm_ingest ${catkin_EXPORTED_TARGETS})
 
 # Node side: IngestParams::loadFromROS and the node, which owns ROS topics and threads.

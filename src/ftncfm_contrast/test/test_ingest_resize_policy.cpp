@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ftncfm_contrast/ingest_resize_policy.h"
+#include "ftncfm_core/image_resize.h"
 
 using namespace ftncfm;
 using namespace ftncfm::sim;
@@ -36,7 +37,7 @@ Image gradient(int width, int height) {
 
 TEST(IngestResize, HalvingAveragesTwoByTwoBlocks) {
   const Image image = gradient(4, 4);
-  const Image half = ingestResize(image, 2, 2);
+  const Image half = resizeImage(image, 2, 2);
   ASSERT_EQ(half.width, 2);
   ASSERT_EQ(half.height, 2);
   for (int y = 0; y < 2; ++y)
@@ -46,8 +47,8 @@ TEST(IngestResize, HalvingAveragesTwoByTwoBlocks) {
                         image.pixel(2 * x, 2 * y + 1)[c] + image.pixel(2 * x + 1, 2 * y + 1)[c];
         EXPECT_NEAR(half.pixel(x, y)[c], sum / 4.0, 0.5) << x << "," << y << "," << c;
       }
-  EXPECT_EQ(ingestResize(image, 4, 4).rgb, image.rgb);
-  EXPECT_THROW(ingestResize(image, 0, 2), std::invalid_argument);
+  EXPECT_EQ(resizeImage(image, 4, 4).rgb, image.rgb);
+  EXPECT_THROW(resizeImage(image, 0, 2), std::invalid_argument);
 }
 
 TEST(IngestResize, WrappedPolicySeesResizedImageAndSameRest) {
@@ -60,7 +61,7 @@ TEST(IngestResize, WrappedPolicySeesResizedImageAndSameRest) {
   obs.state = {0.1f};
   policy.act(obs);
   ASSERT_EQ(recorder->seen.size(), 1u);
-  EXPECT_EQ(recorder->seen[0].image.rgb, ingestResize(obs.image, 2, 2).rgb);
+  EXPECT_EQ(recorder->seen[0].image.rgb, resizeImage(obs.image, 2, 2).rgb);
   EXPECT_EQ(recorder->seen[0].instruction, obs.instruction);
   EXPECT_EQ(recorder->seen[0].state, obs.state);
 }

@@ -96,14 +96,4 @@ Image decodeCompressedImage(const std::string& format, const uint8_t* data, size
   return fromRgbMat(rgb);
 }
 
-Image resizeImage(const Image& image, int width, int height) {
-  if (width <= 0 || height <= 0) throw std::invalid_argument("resize to a non-positive size");
-  if (image.width == width && image.height == height) return image;
-  const cv::Mat in(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
-  cv::Mat out;
-  const bool shrinking = width <= image.width && height <= image.height;
-  cv::resize(in, out, cv::Size(width, height), 0, 0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
-  return fromRgbMat(out);
-}
-
 }  // namespace ftncfm

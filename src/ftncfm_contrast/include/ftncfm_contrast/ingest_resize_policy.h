@@ -14,9 +14,6 @@
 namespace ftncfm {
 namespace sim {
 
-// Area averaging when shrinking, bilinear when growing (cv::resize), uint8 RGB.
-Image ingestResize(const Image& image, int width, int height);
-
 class IngestResizePolicy : public Policy {
  public:
   IngestResizePolicy(std::unique_ptr<Policy> inner, int width, int height);

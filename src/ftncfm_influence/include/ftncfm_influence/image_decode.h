@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "ftncfm_core/image_resize.h"  // resizeImage, shared with evaluation
 #include "ftncfm_core/sample.h"
 
 namespace ftncfm {
@@ -20,7 +21,5 @@ Image decodeRawImage(const std::string& encoding, uint32_t width, uint32_t heigh
 // "compressed rgb8": red and blue swapped in the file) and mono sources; "" or "jpeg" = normal.
 Image decodeCompressedImage(const std::string& format, const uint8_t* data, size_t size);
 
-// Area averaging when shrinking, bilinear when growing; the same size returns a copy.
-Image resizeImage(const Image& image, int width, int height);
 
 }  // namespace ftncfm
