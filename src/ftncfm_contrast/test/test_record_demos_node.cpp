@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <mutex>
 #include <unistd.h>
 
 namespace {
@@ -76,9 +77,12 @@ TEST_F(RecordDemosNodeTest, RecordsBagsWithFeedbackFramesAndFinalStatus) {
   goal.seed = 5;
   goal.output_dir = dir_.string();
   goal.compression = "lz4";
+  // Feedback arrives on the spinner thread and on its own topic, so it may trail the result.
+  std::mutex feedback_mutex;
   std::vector<ftncfm_msgs::Progress> feedback;
   client_.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
                    [&](const ftncfm_msgs::RecordDemosFeedbackConstPtr& fb) {
+                     std::lock_guard<std::mutex> lock(feedback_mutex);
                      feedback.push_back(fb->progress);
                    });
   ASSERT_TRUE(client_.waitForResult(ros::Duration(90.0)));
@@ -89,10 +93,16 @@ TEST_F(RecordDemosNodeTest, RecordsBagsWithFeedbackFramesAndFinalStatus) {
   EXPECT_EQ(result->episodes_recorded, 2u);
   ASSERT_EQ(result->bags.size(), 2u);
   for (const auto& bag : result->bags) EXPECT_TRUE(fs::exists(bag)) << bag;
-  ASSERT_FALSE(feedback.empty());
-  EXPECT_EQ(feedback.back().stage, "record");
-  EXPECT_EQ(feedback.back().total, 2u);
-  EXPECT_EQ(feedback.back().done, 2u);
+  const auto last_feedback = [&] {
+    std::lock_guard<std::mutex> lock(feedback_mutex);
+    return feedback.empty() ? ftncfm_msgs::Progress() : feedback.back();
+  };
+  const ros::Time until = ros::Time::now() + ros::Duration(10.0);
+  while (last_feedback().done < 2u && ros::Time::now() < until) ros::Duration(0.05).sleep();
+  const ftncfm_msgs::Progress final_feedback = last_feedback();
+  EXPECT_EQ(final_feedback.stage, "record");
+  EXPECT_EQ(final_feedback.total, 2u);
+  EXPECT_EQ(final_feedback.done, 2u);
   EXPECT_TRUE(waitForStatus(ftncfm_msgs::PipelineStatus::SUCCEEDED, 5.0));
   EXPECT_FLOAT_EQ(last_status_.fraction_done, 1.0f);
   EXPECT_GT(frames_.load(), 0);
