@@ -14,40 +14,16 @@ ftncfm::Image gradient(int w, int h) {
   return image;
 }
 
-TEST(Conversions, ImageRoundTripsAsRgb8) {
+TEST(Conversions, ImageBecomesRgb8WithItsBytes) {
   const ftncfm::Image image = gradient(5, 3);
   const sensor_msgs::Image msg = toRos(image, ros::Time(2.5), "camera");
   EXPECT_EQ(msg.encoding, "rgb8");
   EXPECT_EQ(msg.step, 15u);
   EXPECT_EQ(msg.header.frame_id, "camera");
-  EXPECT_EQ(fromRos(msg).rgb, image.rgb);
-}
-
-TEST(Conversions, Bgr8AndMono8BecomeRgb) {
-  sensor_msgs::Image msg;
-  msg.width = 1;
-  msg.height = 1;
-  msg.step = 3;
-  msg.encoding = "bgr8";
-  msg.data = {10, 20, 30};
-  EXPECT_EQ(fromRos(msg).rgb, (std::vector<uint8_t>{30, 20, 10}));
-  msg.encoding = "mono8";
-  msg.step = 1;
-  msg.data = {99};
-  EXPECT_EQ(fromRos(msg).rgb, (std::vector<uint8_t>{99, 99, 99}));
-}
-
-TEST(Conversions, RejectsUnknownEncodingAndWrongSize) {
-  sensor_msgs::Image msg;
-  msg.width = 2;
-  msg.height = 2;
-  msg.step = 6;
-  msg.encoding = "rgb16";
-  msg.data.resize(12);
-  EXPECT_THROW(fromRos(msg), std::invalid_argument);
-  msg.encoding = "rgb8";
-  msg.data.resize(11);
-  EXPECT_THROW(fromRos(msg), std::invalid_argument);
+  EXPECT_EQ(msg.width, 5u);
+  EXPECT_EQ(msg.height, 3u);
+  EXPECT_EQ(msg.header.stamp, ros::Time(2.5));
+  EXPECT_EQ(msg.data, image.rgb);
 }
 
 TEST(Conversions, SampleIdAndProgress) {

@@ -12,8 +12,8 @@ namespace ftncfm_ros {
 
 sensor_msgs::Image toRos(const ftncfm::Image& image, const ros::Time& stamp,
                          const std::string& frame_id);
-// Accepts rgb8, bgr8 and mono8; throws std::invalid_argument on other encodings or bad sizes.
-ftncfm::Image fromRos(const sensor_msgs::Image& msg);
+// Decoding sensor_msgs/Image (all encodings, with located errors) is ingest's job:
+// ftncfm_influence/image_decode.h.
 
 ftncfm_msgs::SampleId toRos(const ftncfm::SampleId& id);
 ftncfm::SampleId fromRos(const ftncfm_msgs::SampleId& msg);
