@@ -152,4 +152,10 @@ if(CATKIN_ENABLE_TESTING)
   foreach(ros_test test_influence_nodes test_influence_faults)
     target_include_directories(${ros_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   endforeach()
+
+  # Two hosts as network namespaces (needs root; reports SKIPPED with the reason otherwise).
+  set(two_hosts_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/netns-two_hosts_netns.xml)
+  catkin_run_tests_target(netns two_hosts_netns netns-two_hosts_netns.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/run_two_hosts_netns.py ${two_hosts_result} ${CATKIN_DEVEL_PREFIX}"
+    DEPENDENCIES influence_coordinator influence_worker make_influence_fixture)
 endif()

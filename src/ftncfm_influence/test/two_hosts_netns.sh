@@ -5,11 +5,16 @@
 # the checkpoint over ROS (FetchBlob). Passes when the goal succeeds, every record was scored by
 # B's worker and B's cache holds byte-identical copies of both files.
 # Needs root (ip netns, mount). Usage: sudo test/two_hosts_netns.sh [DEVEL_DIR]   (default: devel)
+# In the suite it runs through run_two_hosts_netns.py (time limit, JUnit result, SKIPPED without root).
+# Namespaces and the veth pair are named after this shell's PID, so two runs never collide, and the
+# master listens inside namespace A, so a busy port 11311 on the host's loopback does not matter.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
 DEVEL=${1:-devel}
 [[ $DEVEL = /* ]] || DEVEL="$ROOT/$DEVEL"
 export PYENV_VERSION=system OMP_WAIT_POLICY=PASSIVE
+# A node advertises ROS_HOSTNAME before ROS_IP: a host-wide "localhost" would send B's worker to itself.
+unset ROS_HOSTNAME
 set +u  # ROS setup scripts read unset variables
 # shellcheck disable=SC1091
 source "$DEVEL/setup.bash"
@@ -34,9 +39,14 @@ cleanup() {
   for pid in "${PIDS[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
   ip netns del "$NS_A" 2>/dev/null || true
   ip netns del "$NS_B" 2>/dev/null || true
+  ip link del "${TAG}va" 2>/dev/null || true  # still in the root namespace if we died early
   [[ ${KEEP:-0} = 1 ]] || rm -rf "$WORK"
 }
 trap cleanup EXIT
+# Without these, a TERM or INT ends bash without running the EXIT trap (namespaces would stay).
+trap 'exit 143' TERM
+trap 'exit 130' INT
+trap 'exit 129' HUP
 
 ip netns add "$NS_A"
 ip netns add "$NS_B"
@@ -73,7 +83,7 @@ ip netns exec "$NS_B" unshare --mount --propagation private sh -c \
 PIDS+=($!)
 
 # The goal through the action's topics (rostopic; no Python actionlib needed).
-"${IN_A[@]}" timeout 90 rostopic echo -n 1 /influence_coordinator/score_influence/result \
+"${IN_A[@]}" timeout 60 rostopic echo -n 1 /influence_coordinator/score_influence/result \
   > "$WORK/result.txt" 2>&1 &
 ECHO=$!
 PIDS+=($ECHO)
