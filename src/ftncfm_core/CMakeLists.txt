@@ -31,7 +31,7 @@ target_include_directories(ftncfm_core PUBLIC include)
 add_library(ftncfm_models
   src/model_config.cpp src/vocabulary.cpp src/normalizer.cpp src/checkpoint_file.cpp
   src/policy_net.cpp src/policy_model.cpp src/training.cpp src/torch_policy.cpp src/toy_dataset.cpp
-  src/malloc_tuning.cpp)
+  src/malloc_tuning.cpp src/training_options.cpp)
 target_include_directories(ftncfm_models PUBLIC include PRIVATE src)
 target_link_libraries(ftncfm_models PUBLIC ftncfm_core ${TORCH_LIBRARIES})
 
@@ -62,4 +62,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_policy_model ftncfm_models gtest_main)
   catkin_add_gtest(test_training test/test_training.cpp)
   target_link_libraries(test_training ftncfm_models gtest_main)
+  catkin_add_gtest(test_training_options test/test_training_options.cpp)
+  target_link_libraries(test_training_options ftncfm_models gtest_main)
 endif()

@@ -311,7 +311,10 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   int64_t window_steps = 0;
   std::vector<size_t> batch_indices(batch_size);
   while (loop.step < total_steps) {
-    if (cancel != nullptr) cancel->throwIfCancelled();
+    if (cancel != nullptr && cancel->cancelled()) {
+      checkpoint();  // the state after the last whole step, so a later run resumes from here
+      throw Cancelled();
+    }
     const auto step_start = Clock::now();
     if (loop.cursor + batch_size > train_count) {
       std::shuffle(loop.order.begin(), loop.order.end(), loop.rng);

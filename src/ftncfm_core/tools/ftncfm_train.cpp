@@ -7,12 +7,11 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "ftncfm_core/dataset_cache.h"
-#include "ftncfm_core/training.h"
+#include "ftncfm_core/training_options.h"
 
 namespace {
 
@@ -38,58 +37,27 @@ constexpr char kUsage[] = R"(usage: ftncfm_train --data CACHE --out CHECKPOINT [
   --feedforward N  --dropout X  --max-tokens N  --action-hidden N
 )";
 
-std::vector<int> intList(const std::string& text) {
-  std::vector<int> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) values.push_back(std::stoi(item));
-  return values;
+// --max-steps -> max_steps: the option's name in the shared table (training_options.h).
+std::string optionName(const std::string& flag) {
+  std::string name = flag.substr(2);
+  for (char& c : name) {
+    if (c == '-') c = '_';
+  }
+  return name;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  ftncfm::TrainingRunOptions options;
   ftncfm::TrainingConfig config;
   std::string data_path, out_path, result_path;
-  int64_t guide_of = 0;
-  double guide_fraction = 0.10;
-  auto& m = config.model;
-  const std::map<std::string, std::function<void(const std::string&)>> options = {
+  const std::map<std::string, std::function<void(const std::string&)>> paths = {
       {"--data", [&](const std::string& v) { data_path = v; }},
       {"--out", [&](const std::string& v) { out_path = v; }},
       {"--result", [&](const std::string& v) { result_path = v; }},
-      {"--state", [&](const std::string& v) { config.checkpoint_path = v; }},
-      {"--checkpoint-every",
-       [&](const std::string& v) { config.checkpoint_every = std::stoll(v); }},
-      {"--resume", [&](const std::string& v) { config.resume_from = v; }},
-      {"--threads", [&](const std::string& v) { config.threads = std::stoi(v); }},
-      {"--seed", [&](const std::string& v) { config.seed = std::stoull(v); }},
-      {"--lr", [&](const std::string& v) { config.learning_rate = std::stod(v); }},
-      {"--weight-decay", [&](const std::string& v) { config.weight_decay = std::stod(v); }},
-      {"--batch", [&](const std::string& v) { config.batch_size = std::stoi(v); }},
-      {"--max-steps", [&](const std::string& v) { config.max_steps = std::stoll(v); }},
-      {"--eval-every", [&](const std::string& v) { config.eval_every = std::stoll(v); }},
-      {"--patience", [&](const std::string& v) { config.patience = std::stoi(v); }},
-      {"--min-improvement",
-       [&](const std::string& v) { config.min_relative_improvement = std::stod(v); }},
-      {"--budget-steps", [&](const std::string& v) { config.budget_steps = std::stoll(v); }},
-      {"--guide-of", [&](const std::string& v) { guide_of = std::stoll(v); }},
-      {"--guide-fraction", [&](const std::string& v) { guide_fraction = std::stod(v); }},
-      {"--augment-shift",
-       [&](const std::string& v) { config.augment_shift_pixels = std::stoi(v); }},
-      {"--log-every", [&](const std::string& v) { config.log_every = std::stoll(v); }},
-      {"--image-encoder", [&](const std::string& v) { m.image_encoder = v; }},
-      {"--image-size",
-       [&](const std::string& v) { m.image_width = m.image_height = std::stoi(v); }},
-      {"--cnn-channels", [&](const std::string& v) { m.cnn_channels = intList(v); }},
-      {"--keypoints", [&](const std::string& v) { m.keypoints = std::stoi(v); }},
-      {"--d-model", [&](const std::string& v) { m.d_model = std::stoi(v); }},
-      {"--heads", [&](const std::string& v) { m.heads = std::stoi(v); }},
-      {"--layers", [&](const std::string& v) { m.layers = std::stoi(v); }},
-      {"--feedforward", [&](const std::string& v) { m.feedforward = std::stoi(v); }},
-      {"--dropout", [&](const std::string& v) { m.dropout = std::stod(v); }},
-      {"--max-tokens", [&](const std::string& v) { m.max_instruction_tokens = std::stoi(v); }},
-      {"--action-hidden", [&](const std::string& v) { m.action_hidden = std::stoi(v); }},
+      {"--state", [&](const std::string& v) { options.config.checkpoint_path = v; }},
+      {"--resume", [&](const std::string& v) { options.config.resume_from = v; }},
   };
   try {
     for (int i = 1; i < argc; ++i) {
@@ -99,23 +67,22 @@ int main(int argc, char** argv) {
         return 0;
       }
       if (arg == "--no-coordinate-channels") {
-        m.coordinate_channels = false;
+        ftncfm::setTrainingOption(options, "coordinate_channels", "false");
         continue;
       }
-      const auto option = options.find(arg);
-      if (option == options.end()) throw std::invalid_argument("unknown option " + arg);
+      if (arg.rfind("--", 0) != 0) throw std::invalid_argument("unexpected argument " + arg);
       if (i + 1 >= argc) throw std::invalid_argument("option " + arg + " needs a value");
-      try {
-        option->second(argv[++i]);
-      } catch (const std::logic_error&) {
-        throw std::invalid_argument("option " + arg + ": bad value '" + argv[i] + "'");
+      const auto path = paths.find(arg);
+      if (path != paths.end()) {
+        path->second(argv[++i]);
+      } else {
+        ftncfm::setTrainingOption(options, optionName(arg), argv[++i]);
       }
     }
     if (data_path.empty() || out_path.empty()) {
       throw std::invalid_argument("--data and --out are required");
     }
-    if (guide_of > 0) config.budget_steps = ftncfm::guideBudgetSteps(guide_of, guide_fraction);
-    config.validate();
+    config = options.resolved();
   } catch (const std::exception& error) {
     std::fprintf(stderr, "ftncfm_train: %s\n%s", error.what(), kUsage);
     return 2;

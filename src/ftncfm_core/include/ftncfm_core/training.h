@@ -85,7 +85,8 @@ struct TrainingResult {
   std::vector<TrainingProgress> evaluations;
 };
 
-// Throws Cancelled (after the last periodic checkpoint, nothing half-written) when `cancel` is set.
+// Throws Cancelled when `cancel` is set, after writing the training state of the last whole step
+// to checkpoint_path (when set; atomically, nothing half-written), so resume_from continues exactly.
 TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
                      const TrainingCallback& callback = {}, const CancelToken* cancel = nullptr);
 TrainingResult train(const Dataset& data, const TrainingConfig& config,
