@@ -159,3 +159,47 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/run_two_hosts_netns.py ${two_hosts_result} ${CATKIN_DEVEL_PREFIX}"
     DEPENDENCIES influence_coordinator influence_worker make_influence_fixture)
 endif()
+
+# ---------------------------------------------------------------------------------------------
+# Training and features as nodes: ROS-free jobs (ftncfm_model_jobs: training_job, feature_job) and
+# train_node / feature_node (docs/models.md "Training node", docs/interfaces.md). No torch TU here.
+# ---------------------------------------------------------------------------------------------
+add_library(ftncfm_model_jobs src/training_job.cpp src/feature_job.cpp)
+target_include_directories(ftncfm_model_jobs PUBLIC include)
+# ftncfm_influence_job for fileChecksum (the model id the influence coordinator uses too).
+target_link_libraries(ftncfm_model_jobs ftncfm_influence_job ftncfm_models)
+
+add_library(ftncfm_model_nodes src/nodes/train_node.cpp src/nodes/feature_node.cpp)
+target_link_libraries(ftncfm_model_nodes ftncfm_model_jobs ${catkin_LIBRARIES})
+add_dependencies(ftncfm_model_nodes ${catkin_EXPORTED_TARGETS})
+add_executable(train_node src/nodes/train_node_main.cpp)
+target_link_libraries(train_node ftncfm_model_nodes)
+add_executable(feature_node src/nodes/feature_node_main.cpp)
+target_link_libraries(feature_node ftncfm_model_nodes)
+foreach(ros_target ftncfm_model_nodes train_node feature_node)
+  target_include_directories(${ros_target} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+endforeach()
+
+install(TARGETS ftncfm_model_jobs ftncfm_model_nodes
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS train_node feature_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # The jobs without ROS, on the influence tests' tiny fixture (test/influence_test_data.h).
+  catkin_add_gtest(test_model_jobs test/test_model_jobs.cpp)
+  target_link_libraries(test_model_jobs ftncfm_model_jobs ftncfm_influence_test_data gtest_main)
+
+  add_rostest_gtest(test_train_node test/train_node.test test/test_train_node.cpp)
+  target_link_libraries(test_train_node ftncfm_model_jobs ftncfm_influence_test_data
+    ${catkin_LIBRARIES})
+  add_dependencies(test_train_node ${catkin_EXPORTED_TARGETS} train_node)
+  add_rostest_gtest(test_feature_node test/feature_node.test test/test_feature_node.cpp)
+  target_link_libraries(test_feature_node ftncfm_model_jobs ftncfm_influence_test_data
+    ${catkin_LIBRARIES})
+  add_dependencies(test_feature_node ${catkin_EXPORTED_TARGETS} feature_node)
+  foreach(ros_test test_train_node test_feature_node)
+    target_include_directories(${ros_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  endforeach()
+endif()
