@@ -120,6 +120,19 @@ install(TARGETS ftncfm_influence_job ftncfm_influence_nodes
 install(TARGETS influence_coordinator influence_worker
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# Measuring Stage 1 on the default guide model (docs/influence.md): guide training, and
+# influence_validation (docs/results/influence_validation.json).
+add_library(ftncfm_guide_tools src/guide_model.cpp)
+target_include_directories(ftncfm_guide_tools PUBLIC include)
+target_link_libraries(ftncfm_guide_tools ftncfm_influence_job nlohmann_json::nlohmann_json)
+add_executable(influence_validation src/influence_validation_main.cpp)
+target_link_libraries(influence_validation ftncfm_guide_tools)
+install(TARGETS ftncfm_guide_tools
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS influence_validation RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # A tiny data set cache and a freshly initialized policy checkpoint, made by the tests themselves.

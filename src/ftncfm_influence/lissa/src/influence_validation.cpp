@@ -1,9 +1,9 @@
 #include "ftncfm_influence/influence_validation.h"
 
 #include <algorithm>
-#include <fstream>
-#include <iomanip>
-#include <stdexcept>
+#include <chrono>
+#include <sstream>
+#include <string>
 
 #include "ftncfm_influence/influence_scores.h"
 #include "ftncfm_influence/rank_statistics.h"
@@ -23,6 +23,10 @@ at::Tensor exact_damped_solve(const RegressionProblem& problem, const std::vecto
   auto h = explicit_hessian(problem, train, kind);
   auto a = h + damping * at::eye(h.size(0), at::kDouble);
   return at::linalg_solve(a, v.to(at::kDouble).unsqueeze(1)).squeeze(1);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 SyntheticProblem trained(SyntheticProblem s, uint64_t seed) {
@@ -81,82 +85,137 @@ SmallModelChecks run_small_model_checks(uint64_t seed) {
   const auto mlp = trained(make_mlp_problem(mlp_spec), seed);
   const auto conv = trained(make_conv_mlp_problem(conv_spec), seed);
   SmallModelChecks c;
-  constexpr int64_t kDepth = 1500;
-  c.lissa_cosine_exact = std::min(lissa_exact_cosine(mlp, HessianKind::kGaussNewton, kDepth),
-                                  lissa_exact_cosine(conv, HessianKind::kGaussNewton, kDepth));
-  c.lissa_cosine_exact_hessian = std::min(lissa_exact_cosine(mlp, HessianKind::kExact, kDepth),
-                                          lissa_exact_cosine(conv, HessianKind::kExact, kDepth));
+  c.mlp_parameters = parameter_count(mlp.problem);
+  c.conv_parameters = parameter_count(conv.problem);
+  c.mlp_train_samples = static_cast<int64_t>(mlp.train.size());
+  c.conv_train_samples = static_cast<int64_t>(conv.train.size());
+  auto start = std::chrono::steady_clock::now();
+  c.lissa_cosine_exact =
+      std::min(lissa_exact_cosine(mlp, HessianKind::kGaussNewton, kExactCheckDepth),
+               lissa_exact_cosine(conv, HessianKind::kGaussNewton, kExactCheckDepth));
+  c.lissa_cosine_exact_hessian =
+      std::min(lissa_exact_cosine(mlp, HessianKind::kExact, kExactCheckDepth),
+               lissa_exact_cosine(conv, HessianKind::kExact, kExactCheckDepth));
+  c.exact_seconds = seconds_since(start);
   LissaParams minibatch;
-  minibatch.depth = 1000;
-  minibatch.repeats = 4;
+  minibatch.depth = kPearsonCheckDepth;
+  minibatch.repeats = kPearsonCheckRepeats;
   minibatch.seed = seed;
+  start = std::chrono::steady_clock::now();
   c.score_pearson_exact =
       std::min(score_exact_pearson(mlp, minibatch), score_exact_pearson(conv, minibatch));
+  c.pearson_seconds = seconds_since(start);
 
   RidgeSpec ridge_spec;
   ridge_spec.seed = seed;
   LissaParams full_batch;
-  full_batch.depth = 400;
-  full_batch.damping = 1e-4;
+  full_batch.depth = kLooCheckDepth;
+  full_batch.damping = kLooCheckDamping;
   full_batch.minibatch_size = ridge_spec.train_samples;
-  c.loo_spearman = ridge_loo_spearman(make_ridge_problem(ridge_spec), full_batch);
+  const auto ridge = make_ridge_problem(ridge_spec);
+  c.ridge_parameters = parameter_count(ridge.problem);
+  c.ridge_train_samples = static_cast<int64_t>(ridge.train.size());
+  start = std::chrono::steady_clock::now();
+  c.loo_spearman = ridge_loo_spearman(ridge, full_batch);
+  c.loo_seconds = seconds_since(start);
   return c;
+}
+
+namespace {
+
+LissaAgreement agreement(const RegressionProblem& problem, const at::Tensor& v,
+                         const std::vector<int64_t>& train, const std::vector<int64_t>& scored,
+                         const ModelCheckOptions& options, int64_t repeats,
+                         const at::Tensor& cg_solution, LissaResult* first_run) {
+  LissaAgreement a;
+  a.repeats = repeats;
+  auto params = options.lissa;
+  params.repeats = repeats;
+  auto first = lissa_inverse_hvp(problem, v, train, params);
+  a.lissa_seconds = first.seconds;
+  params.seed = options.second_seed;
+  auto second = lissa_inverse_hvp(problem, v, train, params);
+  ScoringOptions scoring;
+  scoring.chunk_size = options.score_chunk_size;
+  const auto start = std::chrono::steady_clock::now();
+  const auto first_scores = directional_derivatives(problem, first.solution, scored, scoring);
+  a.scoring_seconds = seconds_since(start);
+  a.seed_spearman = spearman_correlation(
+      first_scores, directional_derivatives(problem, second.solution, scored, scoring));
+  if (cg_solution.defined()) {
+    a.j50_cosine_cg = cosine_similarity(to_vector(first.solution), to_vector(cg_solution));
+  }
+  if (first_run) *first_run = std::move(first);
+  return a;
+}
+
+std::string describe(const LissaAgreement& a) {
+  std::ostringstream out;
+  out << "R=" << a.repeats << ": j50_cosine_cg " << a.j50_cosine_cg << ", seed_spearman "
+      << a.seed_spearman << " (LiSSA " << a.lissa_seconds << " s, scoring " << a.scoring_seconds
+      << " s)";
+  return out.str();
+}
+
+}  // namespace
+
+LissaAgreement lissa_seed_agreement(const RegressionProblem& problem,
+                                    const std::vector<int64_t>& train,
+                                    const std::vector<int64_t>& validation,
+                                    const std::vector<int64_t>& scored,
+                                    const ModelCheckOptions& options) {
+  return agreement(problem, mean_loss_gradient(problem, validation), train, scored, options,
+                   options.lissa.repeats, at::Tensor(), nullptr);
 }
 
 ModelChecks run_model_checks(const RegressionProblem& problem, const std::vector<int64_t>& train,
                              const std::vector<int64_t>& validation,
-                             const std::vector<int64_t>& scored, const LissaParams& params,
-                             uint64_t second_seed, int64_t cg_max_iterations) {
+                             const std::vector<int64_t>& scored, const ModelCheckOptions& options,
+                             const std::function<void(const std::string&)>& log) {
+  auto say = [&](const std::string& line) {
+    if (log) log(line);
+  };
   ModelChecks c;
   c.parameters = parameter_count(problem);
   c.train_samples = static_cast<int64_t>(train.size());
+  c.validation_samples = static_cast<int64_t>(validation.size());
   c.scored_samples = static_cast<int64_t>(scored.size());
-  auto v = mean_loss_gradient(problem, validation);
-  auto first = lissa_inverse_hvp(problem, v, train, params);
-  c.lissa_seconds = first.seconds;
+  const auto v = mean_loss_gradient(problem, validation);
+
+  // The first LiSSA run fixes d s; CG then solves exactly that system.
+  LissaResult first;
+  c.defaults = agreement(problem, v, train, scored, options, options.lissa.repeats, at::Tensor(),
+                         &first);
   c.scale = first.scale;
+  c.damping = first.damping;
   c.effective_damping = first.effective_damping;
-  auto cg = conjugate_gradient(problem, train, v, params.hessian, first.effective_damping,
-                               cg_max_iterations, 1e-5);
+  c.lambda_max = first.lambda_max;
+  if (!first.residuals.empty() && !first.residuals.back().empty()) {
+    c.lissa_final_residual = first.residuals.back().back();
+  }
+  say("LiSSA scale " + std::to_string(c.scale) + ", d*s " + std::to_string(c.effective_damping) +
+      "; seed_spearman " + std::to_string(c.defaults.seed_spearman));
+  const auto start = std::chrono::steady_clock::now();
+  auto cg = conjugate_gradient(problem, train, v, options.lissa.hessian, first.effective_damping,
+                               options.cg_max_iterations, options.cg_tolerance,
+                               options.cg_chunk_size);
+  c.cg_seconds = seconds_since(start);
   c.cg_iterations = cg.iterations;
   c.cg_relative_residual = cg.relative_residual;
-  c.j50_cosine_cg = cosine_similarity(to_vector(first.solution), to_vector(cg.solution));
-  auto other_params = params;
-  other_params.seed = second_seed;
-  auto second = lissa_inverse_hvp(problem, v, train, other_params);
-  c.seed_spearman = spearman_correlation(directional_derivatives(problem, first.solution, scored),
-                                         directional_derivatives(problem, second.solution, scored));
-  return c;
-}
-
-void write_validation_json(const std::string& path, const SmallModelChecks& small,
-                           const ModelChecks& model, const std::string& notes,
-                           const std::vector<std::pair<std::string, double>>& extra) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("write_validation_json: cannot write '" + path + "'");
-  std::string escaped;
-  for (char ch : notes) {
-    if (ch == '"' || ch == '\\') escaped += '\\';
-    escaped += ch;
+  c.defaults.j50_cosine_cg = cosine_similarity(to_vector(first.solution), to_vector(cg.solution));
+  say("CG " + std::to_string(cg.iterations) + " iterations, residual " +
+      std::to_string(cg.relative_residual) + " in " + std::to_string(c.cg_seconds) + " s; " +
+      describe(c.defaults));
+  for (int64_t repeats : options.extra_repeats) {
+    // Same scale and damping as the system CG solved.
+    auto fixed = options;
+    fixed.lissa.scale = first.scale;
+    fixed.lissa.damping = first.damping;
+    c.extra.push_back(
+        agreement(problem, v, train, scored, fixed, repeats, cg.solution, nullptr));
+    say(describe(c.extra.back()));
   }
-  out << std::setprecision(9) << "{\n"
-      << "  \"lissa_cosine_exact\": " << small.lissa_cosine_exact << ",\n"
-      << "  \"lissa_cosine_exact_hessian_option\": " << small.lissa_cosine_exact_hessian << ",\n"
-      << "  \"score_pearson_exact\": " << small.score_pearson_exact << ",\n"
-      << "  \"loo_spearman\": " << small.loo_spearman << ",\n"
-      << "  \"j50_cosine_cg\": " << model.j50_cosine_cg << ",\n"
-      << "  \"seed_spearman\": " << model.seed_spearman << ",\n";
-  for (const auto& [key, value] : extra) out << "  \"" << key << "\": " << value << ",\n";
-  out << "  \"model\": {\"parameters\": " << model.parameters
-      << ", \"train_samples\": " << model.train_samples
-      << ", \"scored_samples\": " << model.scored_samples
-      << ", \"cg_iterations\": " << model.cg_iterations
-      << ", \"cg_relative_residual\": " << model.cg_relative_residual
-      << ", \"lissa_scale\": " << model.scale
-      << ", \"lissa_effective_damping\": " << model.effective_damping
-      << ", \"lissa_seconds\": " << model.lissa_seconds << "},\n"
-      << "  \"notes\": \"" << escaped << "\"\n}\n";
-  if (!out) throw std::runtime_error("write_validation_json: writing '" + path + "' failed");
+  return c;
 }
 
 }  // namespace ftncfm::influence

@@ -1,5 +1,6 @@
 #include "ftncfm_influence/reference_solvers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -60,10 +61,22 @@ at::Tensor per_sample_gradients(const RegressionProblem& problem,
 ConjugateGradientResult conjugate_gradient(const RegressionProblem& problem,
                                            const std::vector<int64_t>& indices, const at::Tensor& b,
                                            HessianKind kind, double damping, int64_t max_iterations,
-                                           double tolerance) {
-  auto idx = index_tensor(indices);
+                                           double tolerance, int64_t chunk_size) {
+  const auto n = static_cast<int64_t>(indices.size());
+  if (chunk_size <= 0 || chunk_size > n) chunk_size = n;
+  std::vector<at::Tensor> chunks;
+  for (int64_t begin = 0; begin < n; begin += chunk_size) {
+    const auto end = std::min(n, begin + chunk_size);
+    chunks.push_back(index_tensor(std::vector<int64_t>(indices.begin() + begin,
+                                                       indices.begin() + end)));
+  }
   auto apply = [&](const at::Tensor& x) {
-    return hessian_vector_product(problem, idx, x, kind) + damping * x;
+    auto hx = at::zeros_like(x);
+    for (const auto& idx : chunks) {
+      hx.add_(hessian_vector_product(problem, idx, x, kind),
+              static_cast<double>(idx.size(0)) / static_cast<double>(n));
+    }
+    return hx + damping * x;
   };
   ConjugateGradientResult result;
   const double b_norm = b.norm().item<double>();

@@ -1,10 +1,10 @@
-// The comparisons behind docs/results/influence_validation.json, callable as a library so the lead
-// can rerun the model checks on the real guide model (wrap it in a RegressionProblem).
+// The comparisons behind docs/results/influence_validation.json: exact references on models small
+// enough to form H, and LiSSA's agreement with conjugate gradient and across seeds on any model.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "ftncfm_influence/lissa.h"
@@ -31,33 +31,65 @@ struct SmallModelChecks {
   double lissa_cosine_exact_hessian = 0.0;  // same with the exact (indefinite) Hessian option
   double score_pearson_exact = 0.0;  // Score_base (minibatch LiSSA) vs explicit g_val^T H^-1 g_i
   double loo_spearman = 0.0;         // ridge: Score_base vs leave-one-out retraining
+  // What they ran on, for the report.
+  int64_t mlp_parameters = 0, conv_parameters = 0, ridge_parameters = 0;
+  int64_t mlp_train_samples = 0, conv_train_samples = 0, ridge_train_samples = 0;
+  double exact_seconds = 0.0, pearson_seconds = 0.0, loo_seconds = 0.0;
 };
+// Settings of the small checks (written next to their figures).
+constexpr int64_t kExactCheckDepth = 1500;     // lissa_cosine_exact: full batch
+constexpr int64_t kPearsonCheckDepth = 1000;   // score_pearson_exact: minibatch 32, R = 4
+constexpr int64_t kPearsonCheckRepeats = 4;
+constexpr int64_t kLooCheckDepth = 400;        // loo_spearman: full batch, d = 1e-4
+constexpr double kLooCheckDamping = 1e-4;
 SmallModelChecks run_small_model_checks(uint64_t seed);
 
-// On any model: LiSSA with params (the defaults: J = 50) against a conjugate-gradient solve of the
-// same damped system on the full training set, and Score_base agreement across two LiSSA seeds.
+// On any model (the guide PolicyNet through the policy adapter, in influence_validation): LiSSA
+// with options.lissa (the defaults: J = 50) against a conjugate-gradient solve of the same damped
+// system (H + d s I) x = g_val with the full-batch H on train (d s from that LiSSA run), and the
+// Spearman correlation of Score_base over scored between two LiSSA seeds.
+struct ModelCheckOptions {
+  LissaParams lissa;
+  uint64_t second_seed = 1;
+  std::vector<int64_t> extra_repeats;  // both figures again with R = each (CG solved once)
+  int64_t cg_max_iterations = 300;
+  double cg_tolerance = 1e-5;      // relative residual ||b - A x|| / ||b||
+  int64_t cg_chunk_size = 256;     // full-batch HVPs in chunks of this many samples
+  int64_t score_chunk_size = 256;  // directional_derivatives chunks
+};
+struct LissaAgreement {
+  int64_t repeats = 1;
+  double j50_cosine_cg = 0.0;   // cosine(LiSSA s_val, CG s_val)
+  double seed_spearman = 0.0;   // Spearman(Score_base seed a, Score_base seed b)
+  double lissa_seconds = 0.0;   // one s_val (of the first seed), incl. the scale estimate
+  double scoring_seconds = 0.0; // scoring all `scored` samples once
+};
 struct ModelChecks {
-  double j50_cosine_cg = 0.0;
-  double seed_spearman = 0.0;
+  LissaAgreement defaults;            // at options.lissa.repeats
+  std::vector<LissaAgreement> extra;  // one per options.extra_repeats
   int64_t cg_iterations = 0;
   double cg_relative_residual = 0.0;
-  double lissa_seconds = 0.0;
+  double cg_seconds = 0.0;
   double scale = 0.0;
+  double damping = 0.0;
   double effective_damping = 0.0;
+  double lambda_max = 0.0;
+  double lissa_final_residual = 0.0;  // ||h_J - h_{J-1}|| of the first run's last repeat
   int64_t parameters = 0;
   int64_t train_samples = 0;
+  int64_t validation_samples = 0;
   int64_t scored_samples = 0;
 };
+// Only the seed agreement (no CG): R = options.lissa.repeats, seeds lissa.seed and second_seed.
+LissaAgreement lissa_seed_agreement(const RegressionProblem& problem,
+                                    const std::vector<int64_t>& train,
+                                    const std::vector<int64_t>& validation,
+                                    const std::vector<int64_t>& scored,
+                                    const ModelCheckOptions& options);
+// log (optional) receives one line per finished stage.
 ModelChecks run_model_checks(const RegressionProblem& problem, const std::vector<int64_t>& train,
                              const std::vector<int64_t>& validation,
-                             const std::vector<int64_t>& scored, const LissaParams& params,
-                             uint64_t second_seed, int64_t cg_max_iterations = 300);
-
-// Writes the JSON (keys lissa_cosine_exact, score_pearson_exact, loo_spearman, j50_cosine_cg,
-// seed_spearman, notes, plus diagnostics); throws std::runtime_error naming the file on failure.
-// extra: further named figures (diagnostics) written as top-level keys.
-void write_validation_json(const std::string& path, const SmallModelChecks& small,
-                           const ModelChecks& model, const std::string& notes,
-                           const std::vector<std::pair<std::string, double>>& extra = {});
+                             const std::vector<int64_t>& scored, const ModelCheckOptions& options,
+                             const std::function<void(const std::string&)>& log = {});
 
 }  // namespace ftncfm::influence

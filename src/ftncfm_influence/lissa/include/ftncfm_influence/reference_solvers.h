@@ -28,9 +28,11 @@ struct ConjugateGradientResult {
 };
 
 // Solves (H + damping I) x = b with H on indices (full batch); H must be PSD after damping.
+// chunk_size > 0 forms each full-batch H x as the size-weighted sum of chunk HVPs (the same
+// operator, since H is a mean over samples): memory of one chunk's graph, not of all samples.
 ConjugateGradientResult conjugate_gradient(const RegressionProblem& problem,
                                            const std::vector<int64_t>& indices, const at::Tensor& b,
                                            HessianKind kind, double damping, int64_t max_iterations,
-                                           double tolerance);
+                                           double tolerance, int64_t chunk_size = 0);
 
 }  // namespace ftncfm::influence
