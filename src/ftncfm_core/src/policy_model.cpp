@@ -32,6 +32,7 @@ nlohmann::json configJson(const ModelConfig& c) {
           {"image_width", c.image_width},
           {"image_height", c.image_height},
           {"cnn_channels", c.cnn_channels},
+          {"cnn_strides", c.cnn_strides},
           {"coordinate_channels", c.coordinate_channels},
           {"keypoints", c.keypoints},
           {"d_model", c.d_model},
@@ -54,6 +55,8 @@ ModelConfig configFromJson(const nlohmann::json& j) {
   j.at("image_width").get_to(c.image_width);
   j.at("image_height").get_to(c.image_height);
   j.at("cnn_channels").get_to(c.cnn_channels);
+  // Checkpoints written before strides were configurable used stride 2 everywhere (= empty).
+  if (j.contains("cnn_strides")) j.at("cnn_strides").get_to(c.cnn_strides);
   j.at("coordinate_channels").get_to(c.coordinate_channels);
   j.at("keypoints").get_to(c.keypoints);
   j.at("d_model").get_to(c.d_model);

@@ -144,18 +144,33 @@ std::vector<std::vector<float>> BatchEncoder::denormalizeActions(
 ImageEncoderImpl::ImageEncoderImpl(const ModelConfig& config)
     : type_(config.image_encoder), coordinate_channels_(config.coordinate_channels) {
   convs_ = register_module("convs", torch::nn::Sequential());
+  if (type_ == "film_keypoints") film_ = register_module("film", torch::nn::ModuleList());
   int64_t channels = coordinate_channels_ ? 5 : 3;
   int64_t height = config.image_height, width = config.image_width;
   for (size_t i = 0; i < config.cnn_channels.size(); ++i) {
     constexpr int64_t kernel = 3;
-    convs_->push_back(
-        torch::nn::Conv2d(torch::nn::Conv2dOptions(channels, config.cnn_channels[i], kernel)
-                              .stride(2)
-                              .padding(kernel / 2)));
+    const int64_t stride = config.cnnStride(i);
+    const int64_t out = config.cnn_channels[i];
+    torch::nn::Conv2d conv(
+        torch::nn::Conv2dOptions(channels, out, kernel).stride(stride).padding(kernel / 2));
+    convs_->push_back(conv);
     convs_->push_back(torch::nn::ReLU());
-    channels = config.cnn_channels[i];
-    height = halved(height);
-    width = halved(width);
+    conv_layers_.push_back(conv);
+    if (film_ && i > 0) {
+      torch::nn::Linear film(config.d_model, 2 * out);
+      // Start as the identity modulation (scale 1 + 0, shift 0): the CNN trains as a plain one
+      // until the instruction has learned what to highlight.
+      torch::NoGradGuard no_grad;
+      film->weight.normal_(0.0, 0.02);
+      film->bias.zero_();
+      film_->push_back(film);
+      film_layers_.push_back(film);
+    }
+    channels = out;
+    if (stride == 2) {
+      height = halved(height);
+      width = halved(width);
+    }
   }
   if (type_ == "cnn_patches") {
     token_count_ = height * width;
@@ -170,7 +185,8 @@ ImageEncoderImpl::ImageEncoderImpl(const ModelConfig& config)
   position_ = register_parameter("position", smallRandom({token_count_, 1, config.d_model}));
 }
 
-torch::Tensor ImageEncoderImpl::forward(const torch::Tensor& images) {
+torch::Tensor ImageEncoderImpl::forward(const torch::Tensor& images,
+                                        const torch::Tensor& condition) {
   auto x = (images - 0.5) / 0.25;
   const int64_t n = x.size(0), height = x.size(2), width = x.size(3);
   if (coordinate_channels_) {
@@ -180,7 +196,18 @@ torch::Tensor ImageEncoderImpl::forward(const torch::Tensor& images) {
         torch::linspace(-1.0, 1.0, width).view({1, 1, 1, width}).expand({n, 1, height, width});
     x = torch::cat({x, xs, ys}, 1);
   }
-  x = convs_->forward(x);  // (N, C, h, w)
+  if (conditioned() && !condition.defined()) {
+    throw std::invalid_argument("film_keypoints image encoder needs the instruction condition");
+  }
+  for (size_t i = 0; i < conv_layers_.size(); ++i) {
+    x = conv_layers_[i]->forward(x);
+    if (conditioned() && i > 0) {
+      const auto modulation = film_layers_[i - 1]->forward(condition).unsqueeze(2).unsqueeze(3);
+      const auto parts = modulation.chunk(2, 1);  // (N, C, 1, 1) each
+      x = x * (parts[0] + 1.0) + parts[1];
+    }
+    x = torch::relu(x);
+  }  // (N, C, h, w)
   if (type_ == "cnn_patches") {
     const auto tokens = x.flatten(2).permute({2, 0, 1});  // (h*w, N, C)
     return project_->forward(tokens) + position_;
@@ -226,8 +253,15 @@ PolicyNetImpl::PolicyNetImpl(const ModelConfig& config) : config_(config) {
 torch::Tensor PolicyNetImpl::embed(const torch::Tensor& images, const torch::Tensor& tokens,
                                    const torch::Tensor& padding_mask, const torch::Tensor& state) {
   const int64_t n = images.size(0);
-  const auto image_tokens = image_->forward(images);  // (Li, N, d)
-  const auto word_tokens = word_embedding_->forward(tokens).transpose(0, 1) + word_position_;
+  const auto words = word_embedding_->forward(tokens);  // (N, T, d)
+  torch::Tensor condition;
+  if (image_->conditioned()) {
+    // Mean embedding of the instruction's real words: what the image encoder should look for.
+    const auto real = padding_mask.logical_not().unsqueeze(2).to(words.dtype());
+    condition = (words * real).sum(1) / real.sum(1).clamp_min(1.0);
+  }
+  const auto image_tokens = image_->forward(images, condition);  // (Li, N, d)
+  const auto word_tokens = words.transpose(0, 1) + word_position_;
   std::vector<torch::Tensor> sequence = {cls_.expand({1, n, config_.d_model})};
   int64_t leading = 1;  // tokens before the words that are never padding
   if (state_mlp_) {

@@ -50,6 +50,7 @@ const std::map<std::string, Setter>& setters() {
          o.config.model.image_width = o.config.model.image_height = std::stoi(v);
        }},
       {"cnn_channels", [](auto& o, const auto& v) { o.config.model.cnn_channels = intList(v); }},
+      {"cnn_strides", [](auto& o, const auto& v) { o.config.model.cnn_strides = intList(v); }},
       {"coordinate_channels",
        [](auto& o, const auto& v) { o.config.model.coordinate_channels = switchValue(v); }},
       {"keypoints", [](auto& o, const auto& v) { o.config.model.keypoints = std::stoi(v); }},

@@ -70,6 +70,12 @@ TEST(ModelConfig, NamesTheBadField) {
   config.heads = 4;
   config.image_encoder = "vit";
   EXPECT_THROW(config.validate(), std::invalid_argument);
+  config.image_encoder = "film_keypoints";
+  EXPECT_NO_THROW(config.validate());
+  config.cnn_strides = {2, 2};  // one stride per conv
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config.cnn_strides.assign(config.cnn_channels.size(), 3);
+  EXPECT_THROW(config.validate(), std::invalid_argument);
 }
 
 TEST(ToyDataset, HasTheRequestedShapeAndSplit) {

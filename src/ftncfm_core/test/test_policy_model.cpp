@@ -135,15 +135,24 @@ TEST_F(PolicyModelTest, CheckpointRoundTripGivesIdenticalOutputs) {
   EXPECT_EQ(model.clone().flatParameters(), model.flatParameters());
 }
 
-TEST_F(PolicyModelTest, KeypointEncoderWorksAndRoundTrips) {
-  auto config = tinyModelConfig();
-  config.image_encoder = "cnn_keypoints";
-  config.keypoints = 4;
-  const auto model = PolicyModel::forData(config, data_, data_.train_indices, 2);
-  model.save(path("keypoints.ckpt"));
-  const auto loaded = PolicyModel::load(path("keypoints.ckpt"));
-  EXPECT_EQ(loaded.config().image_encoder, "cnn_keypoints");
-  EXPECT_EQ(loaded.predict(observationsOf(data_)), model.predict(observationsOf(data_)));
+TEST_F(PolicyModelTest, EveryImageEncoderWorksAndRoundTrips) {
+  for (const std::string encoder : {"cnn_patches", "cnn_keypoints", "film_keypoints"}) {
+    SCOPED_TRACE(encoder);
+    auto config = tinyModelConfig();
+    config.image_encoder = encoder;
+    config.keypoints = 4;
+    config.cnn_strides = {2, 1};  // an 8x8 map: keypoints need room to move
+    const auto model = PolicyModel::forData(config, data_, data_.train_indices, 2);
+    model.save(path(encoder + ".ckpt"));
+    const auto loaded = PolicyModel::load(path(encoder + ".ckpt"));
+    EXPECT_EQ(loaded.config().image_encoder, encoder);
+    EXPECT_EQ(loaded.config().cnn_strides, config.cnn_strides);
+    const auto predictions = model.predict(observationsOf(data_));
+    EXPECT_EQ(loaded.predict(observationsOf(data_)), predictions);
+    for (const auto& action : predictions) {
+      for (float a : action) EXPECT_TRUE(std::isfinite(a));
+    }
+  }
 }
 
 TEST_F(PolicyModelTest, BrokenCheckpointsGiveClearErrors) {

@@ -9,7 +9,7 @@ namespace ftncfm {
 inline ModelConfig tinyModelConfig() {
   ModelConfig config;
   config.image_width = config.image_height = 16;
-  config.cnn_channels = {8, 16};  // a 4x4 grid of image tokens
+  config.cnn_channels = {8, 16};  // 16x16 -> an 8x8 keypoint map (4x4 tokens for cnn_patches)
   config.d_model = 32;
   config.heads = 2;
   config.layers = 1;

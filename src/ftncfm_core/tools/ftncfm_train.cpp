@@ -32,7 +32,8 @@ constexpr char kUsage[] = R"(usage: ftncfm_train --data CACHE --out CHECKPOINT [
   --guide-fraction X        budget's step count; default fraction 0.10)
   --augment-shift N       random image shifts of up to N pixels (default 0)
   --log-every N
-  --image-encoder cnn_patches|cnn_keypoints  --image-size N  --cnn-channels 16,32,32
+  --image-encoder cnn_patches|cnn_keypoints|film_keypoints  --image-size N
+  --cnn-channels 16,32,32  --cnn-strides 2,2,1
   --no-coordinate-channels  --keypoints N  --d-model N  --heads N  --layers N
   --feedforward N  --dropout X  --max-tokens N  --action-hidden N
 )";

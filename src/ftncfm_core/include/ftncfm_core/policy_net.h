@@ -56,14 +56,20 @@ class BatchEncoder {
 class ImageEncoderImpl : public torch::nn::Module {
  public:
   explicit ImageEncoderImpl(const ModelConfig& config);
-  torch::Tensor forward(const torch::Tensor& images);
+  // condition: (N, d_model) instruction summary; used by film_keypoints only (may be undefined
+  // for the other encoders).
+  torch::Tensor forward(const torch::Tensor& images, const torch::Tensor& condition = {});
   int64_t tokenCount() const { return token_count_; }
+  bool conditioned() const { return !film_layers_.empty(); }
 
  private:
   std::string type_;
   bool coordinate_channels_;
-  torch::nn::Sequential convs_{nullptr};
-  torch::nn::Conv2d keypoint_maps_{nullptr};  // cnn_keypoints only
+  torch::nn::Sequential convs_{nullptr};     // conv, ReLU, conv, ReLU, ... (the parameter names)
+  std::vector<torch::nn::Conv2d> conv_layers_;  // the convs of convs_, applied one by one
+  torch::nn::ModuleList film_{nullptr};         // film_keypoints: per conv after the first, d -> 2C
+  std::vector<torch::nn::Linear> film_layers_;
+  torch::nn::Conv2d keypoint_maps_{nullptr};  // keypoint encoders only
   torch::nn::Linear project_{nullptr};
   torch::Tensor position_;  // (L, 1, d_model): per cell (patches) or per keypoint identity
   int64_t token_count_ = 0;
