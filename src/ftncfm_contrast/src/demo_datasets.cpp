@@ -24,7 +24,10 @@ DemoDatasetSpec namedDemoDataset(const std::string& name) {
   if (name == "demo") {
     spec.request.episodes_per_task = 6;
   } else if (name == "benchmark") {
-    spec.request.episodes_per_task = 60;  // >= 50 per task after the 10 % validation split
+    // 200 per task (>= 50 after the 10 % validation split) with DART noise: the full-data
+    // baseline needs both the layouts and the recovery states to reach its goal (docs/results.md).
+    spec.request.episodes_per_task = 200;
+    spec.recorder.action_noise = 0.05;
     spec.recorder.bag.compression = "lz4";
   } else {
     throw std::invalid_argument("unknown demo data set '" + name + "' (expected demo or benchmark)");
@@ -47,6 +50,7 @@ std::string demoDatasetStamp(const DemoDatasetSpec& spec) {
       {"compression", p.bag.compression},
       {"image_format", p.bag.image_format},
       {"jpeg_quality", p.bag.jpeg_quality},
+      {"action_noise", p.action_noise},
   };
   return stamp.dump(2);
 }

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "ftncfm_contrast/expert_policy.h"
+#include "ftncfm_contrast/seeded_random.h"
 #include "ftncfm_contrast/sim_env.h"
 #include "ftncfm_contrast/task_registry.h"
 
@@ -34,6 +35,7 @@ DemoRecorder::DemoRecorder(const DemoRecorderParams& params) : params_(params) {
   if (params.render.backend == "none") {
     throw std::invalid_argument("the demo recorder needs a rendering back-end, not 'none'");
   }
+  if (!(params.action_noise >= 0.0)) throw std::invalid_argument("action_noise must be >= 0");
   if (params.max_attempts_factor == 0) {
     throw std::invalid_argument("max_attempts_factor must be at least 1");
   }
@@ -58,6 +60,7 @@ bool DemoRecorder::recordEpisode(const std::string& task, uint64_t seed, const s
   // Each step records the observation and the action taken from it; the episode ends at success
   // (after recording the final, successful observation with a zero action) or at the cap.
   bool success = false;
+  SeededRandom noise(seed, "demo action noise");
   for (int t = 0; t <= env.maxSteps(); ++t) {
     cancel.throwIfCancelled();
     Observation obs = env.observe();
@@ -68,7 +71,12 @@ bool DemoRecorder::recordEpisode(const std::string& task, uint64_t seed, const s
         last ? std::vector<float>(kActionSize, 0.f) : expert.act(obs);
     writer.writeStep(snapshot(env, std::move(obs.image), action));
     if (last) break;
-    env.step(action);
+    std::vector<float> executed = action;
+    if (params_.action_noise > 0.0) {
+      for (int i = 0; i < 3; ++i)
+        executed[i] += static_cast<float>(params_.action_noise * noise.normal());
+    }
+    env.step(executed);
   }
   writer.endEpisode(success);
   if (success) writer.close();

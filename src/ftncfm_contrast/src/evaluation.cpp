@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftncfm_contrast/expert_policy.h"
 #include "ftncfm_contrast/task_registry.h"
 
 namespace ftncfm {
@@ -90,6 +91,13 @@ EvaluationReport evaluate(const std::string& policy_name, const PolicyFactory& f
     out.open(options.results_jsonl, std::ios::app);
     if (!out) throw std::runtime_error("cannot append to '" + options.results_jsonl + "'");
   }
+  std::ofstream trace;
+  if (!options.trace_csv.empty()) {
+    trace.open(options.trace_csv);
+    if (!trace) throw std::runtime_error("cannot write '" + options.trace_csv + "'");
+    trace << "policy,task,seed,step,ee_x,ee_y,ee_z,key_x,key_y,key_z,action_vx,action_vy,"
+             "action_vz,action_gripper,expert_vx,expert_vy,expert_vz,expert_gripper\n";
+  }
   std::unique_ptr<SimEnv> env;
   EvaluationReport report;
   report.policy = policy_name;
@@ -110,7 +118,26 @@ EvaluationReport evaluate(const std::string& policy_name, const PolicyFactory& f
         else
           env = std::make_unique<SimEnv>(spec, options.render);
         std::unique_ptr<Policy> policy = factory(*env, seed);
-        r = runEpisode(*env, *policy);
+        StepCallback on_step;
+        std::unique_ptr<ExpertPolicy> shadow;
+        if (trace.is_open()) {
+          // The expert keeps its phase from the states the policy visits, so its action is what
+          // a demonstrator would have done from here.
+          shadow = std::make_unique<ExpertPolicy>(env.get());
+          shadow->reset(spec.instruction);
+          on_step = [&](int step, const Observation& obs, const std::vector<float>& action) {
+            const auto ee = env->endEffectorPose().pos;
+            const auto key = env->objectPose(spec.key_object).pos;
+            const auto expert = shadow->act(obs);
+            trace << policy_name << "," << task << "," << seed << "," << step;
+            for (double v : ee) trace << "," << v;
+            for (double v : key) trace << "," << v;
+            for (float v : action) trace << "," << v;
+            for (float v : expert) trace << "," << v;
+            trace << "\n";
+          };
+        }
+        r = runEpisode(*env, *policy, on_step);
         r.policy = policy_name;
         if (out.is_open()) {
           out << r.toJsonLine() << "\n";

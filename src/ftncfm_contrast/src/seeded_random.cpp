@@ -1,5 +1,7 @@
 #include "ftncfm_contrast/seeded_random.h"
 
+#include <cmath>
+
 namespace ftncfm {
 namespace sim {
 
@@ -23,6 +25,12 @@ uint64_t SeededRandom::next() {
 double SeededRandom::uniform(double lo, double hi) {
   const double u = static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0);
   return lo + (hi - lo) * u;
+}
+
+double SeededRandom::normal() {
+  constexpr double kTwoPi = 6.283185307179586;
+  const double u = 1.0 - uniform(0.0, 1.0);  // (0, 1]: log(u) is finite
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(kTwoPi * uniform(0.0, 1.0));
 }
 
 size_t SeededRandom::index(size_t n) { return static_cast<size_t>(next() % n); }

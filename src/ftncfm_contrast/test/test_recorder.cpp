@@ -88,6 +88,55 @@ TEST_F(RecorderTest, RawLz4BagReadsBackWithDocumentedTopics) {
   EXPECT_FALSE(fs::exists(path + ".partial"));
 }
 
+// Mean |joint velocity - commanded velocity| over the gantry joints x, y, z: how far the executed
+// motion is from the recorded command.
+double commandTrackingError(const RecordedBag& bag) {
+  double error = 0;
+  size_t terms = 0;
+  for (size_t t = 0; t + 1 < bag.joints.size(); ++t) {
+    for (size_t i = 0; i < 3; ++i) {
+      const double executed = (bag.joints[t + 1].position[i] - bag.joints[t].position[i]) /
+                              kControlPeriod;
+      error += std::abs(executed - bag.actions[t].axes[i]);
+      ++terms;
+    }
+  }
+  return error / static_cast<double>(terms);
+}
+
+TEST_F(RecorderTest, ActionNoiseDisturbsTheMotionButNotTheRecordedCommand) {
+  const std::string task = taskNames().front();
+  CancelToken never;
+  auto record = [&](double noise, const std::string& name) {
+    DemoRecorderParams p = params("none", "raw");
+    p.action_noise = noise;
+    const std::string path = (dir_ / name).string();
+    EXPECT_TRUE(DemoRecorder(p).recordEpisode(task, 5, path, never));
+    return readRecordedBag(path);
+  };
+  const RecordedBag clean = record(0.0, "clean.bag");
+  const RecordedBag noisy = record(0.05, "noisy.bag");
+  const RecordedBag again = record(0.05, "again.bag");
+  ASSERT_GT(clean.joints.size(), 3u);
+  ASSERT_GT(noisy.joints.size(), 3u);
+  // The commands stay the expert's (bounded by its speed limit), the executed motion does not
+  // follow them: its tracking error is well above the clean recording's.
+  for (const auto& a : noisy.actions) {
+    for (size_t i = 0; i < 3; ++i) EXPECT_LE(std::abs(a.axes[i]), kMaxSpeed + 1e-6);
+  }
+  EXPECT_GT(commandTrackingError(noisy), commandTrackingError(clean) + 0.01);
+  // Seeded: the same seed gives the same disturbed episode.
+  ASSERT_EQ(again.joints.size(), noisy.joints.size());
+  for (size_t t = 0; t < noisy.joints.size(); ++t)
+    EXPECT_EQ(again.joints[t].position, noisy.joints[t].position);
+  EXPECT_THROW(DemoRecorder([] {
+                 DemoRecorderParams p;
+                 p.action_noise = -1.0;
+                 return p;
+               }()),
+               std::invalid_argument);
+}
+
 TEST_F(RecorderTest, CompressedImagesDecodeToTheRecordedSize) {
   for (const std::string format : {"jpeg", "png"}) {
     const DemoRecorder recorder(params("bz2", format));

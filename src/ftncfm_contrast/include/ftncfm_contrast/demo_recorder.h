@@ -20,6 +20,10 @@ struct DemoRecorderParams {
   BagWriterOptions bag;     // chunk compression and image format
   // A task gives up after episodes_per_task * max_attempts_factor attempts (expert failures).
   uint32_t max_attempts_factor = 2;
+  // Standard deviation [m/s] of zero-mean Gaussian noise added to the velocity the robot executes,
+  // never to the recorded command (DART: the expert's corrections from disturbed states are the
+  // recovery behaviour a cloned policy needs once it drifts). 0 = clean demonstrations.
+  double action_noise = 0.0;
 };
 
 struct RecordRequest {

@@ -44,6 +44,10 @@ struct EvaluationOptions {
   std::string results_jsonl;  // "" = no resume file; else finished episodes are skipped
   RenderOptions render;
   bool verbose = false;  // print one line per episode to stderr
+  // "" = none; else one CSV row per step of every episode run now (not of resumed ones): the
+  // gripper and key object positions, the policy's action and the expert's action on the same
+  // state, to see where a policy leaves the demonstrated behaviour.
+  std::string trace_csv;
 };
 
 struct TaskSummary {

@@ -15,6 +15,7 @@ class SeededRandom {
   SeededRandom(uint64_t seed, const std::string& label);
   uint64_t next();
   double uniform(double lo, double hi);  // [lo, hi)
+  double normal();                       // standard normal (Box-Muller)
   size_t index(size_t n);                // [0, n)
   bool coin() { return (next() >> 63) != 0; }
 

@@ -18,6 +18,7 @@ RecordDemosParams RecordDemosParams::loadFromROS(const ros::NodeHandle& nh) {
   nh.param<std::string>("compression", p.recorder.bag.compression, p.recorder.bag.compression);
   nh.param<std::string>("image_format", p.recorder.bag.image_format, p.recorder.bag.image_format);
   nh.param("jpeg_quality", p.recorder.bag.jpeg_quality, p.recorder.bag.jpeg_quality);
+  nh.param("action_noise", p.recorder.action_noise, p.recorder.action_noise);
   int factor = static_cast<int>(p.recorder.max_attempts_factor);
   nh.param("max_attempts_factor", factor, factor);
   nh.param<std::string>("default_output_dir", p.default_output_dir, "demos");

@@ -3,6 +3,7 @@
 //     [--results-jsonl FILE (resume)] [--report-json FILE] [--summary-json
 //     docs/results/sim_experts.json]
 //     [--width 128 --height 128 --backend auto|egl|osmesa|none] [--verbose]
+//     [--trace-csv FILE (per-step gripper, key object, policy and expert actions)]
 // Policies: expert | random | checkpoint:PATH (a trained PolicyModel, TorchPolicy) |
 //   mean_action_trajectory:CACHE (replays the per-task mean action at each step over the training
 //   split of a data set cache; observation ignored).
@@ -180,6 +181,8 @@ int main(int argc, char** argv) {
         threads = std::stoi(value());
       else if (a == "--verbose")
         options.verbose = true;
+      else if (a == "--trace-csv")
+        options.trace_csv = value();
       else
         throw std::invalid_argument("unknown option '" + a +
                                     "' (see the header of evaluate_main.cpp)");

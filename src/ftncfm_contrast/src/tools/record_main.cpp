@@ -2,6 +2,7 @@
 //   ftncfm_record --set demo|benchmark --dir DIR
 //   ftncfm_record --dir DIR [--tasks a,b] [--episodes N] [--seed S] [--width W] [--height H]
 //                 [--compression none|lz4|bz2] [--image-format raw|jpeg|png]
+//                 [--action-noise M_PER_S (DART: noise on the executed velocity only)]
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -24,7 +25,7 @@ std::vector<std::string> splitCommas(const std::string& text) {
 int usage() {
   std::cerr << "usage: ftncfm_record --dir DIR [--set demo|benchmark] [--tasks a,b] [--episodes N]"
                " [--seed S] [--width W] [--height H] [--compression none|lz4|bz2]"
-               " [--image-format raw|jpeg|png]\n";
+               " [--image-format raw|jpeg|png] [--action-noise M_PER_S]\n";
   return 2;
 }
 
@@ -59,6 +60,8 @@ int main(int argc, char** argv) {
         spec.recorder.bag.compression = value;
       } else if (arg == "--image-format") {
         spec.recorder.bag.image_format = value;
+      } else if (arg == "--action-noise") {
+        spec.recorder.action_noise = std::stod(value);
       } else {
         return usage();
       }
