@@ -28,10 +28,10 @@ checkpoint_every: 1000   # steps between training-state writes (0 = only at the 
 
 # --- model architecture (ModelConfig, docs/models.md). Unset = ModelConfig's default in
 # ftncfm_core/model_config.h (shown as of writing), so a changed default applies here too ---------
-# image_encoder: cnn_patches      # cnn_patches | cnn_keypoints | film_keypoints
+# image_encoder: film_keypoints   # film_keypoints | cnn_keypoints | cnn_patches
 # image_size: 64                  # pixels, square network input (images are resized)
-# cnn_channels: [16, 32, 32, 32]  # one 3x3 conv + ReLU each
-# cnn_strides: []                 # 1 or 2 per conv; [] = 2 everywhere
+# cnn_channels: [16, 32, 32]      # one 3x3 conv + ReLU each
+# cnn_strides: []                 # 1 or 2 per conv; [] = the encoder's default (model_config.h)
 # coordinate_channels: true       # append x/y ramps to the RGB input
 # keypoints: 16                   # keypoint encoders only
 # d_model: 64                     # token width = size of e
