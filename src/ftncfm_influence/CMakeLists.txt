@@ -120,18 +120,25 @@ install(TARGETS ftncfm_influence_job ftncfm_influence_nodes
 install(TARGETS influence_coordinator influence_worker
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# Measuring Stage 1 on the default guide model (docs/influence.md): guide training, and
-# influence_validation (docs/results/influence_validation.json).
-add_library(ftncfm_guide_tools src/guide_model.cpp)
+# Measuring Stage 1 on the default guide model (docs/influence.md): guide training and the export
+# for the Python port (policy_export.cpp is this library's one torch TU), influence_validation
+# (docs/results/influence_validation.json) and influence_bench (docs/results/influence_bench.json,
+# with bench/influence_bench.py and bench/policy_net.py on the Python side).
+add_library(ftncfm_guide_tools src/guide_model.cpp src/policy_export.cpp)
 target_include_directories(ftncfm_guide_tools PUBLIC include)
 target_link_libraries(ftncfm_guide_tools ftncfm_influence_job nlohmann_json::nlohmann_json)
 add_executable(influence_validation src/influence_validation_main.cpp)
 target_link_libraries(influence_validation ftncfm_guide_tools)
+add_executable(influence_bench bench/influence_bench.cpp)
+target_link_libraries(influence_bench ftncfm_guide_tools)
 install(TARGETS ftncfm_guide_tools
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS influence_validation RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS influence_validation influence_bench
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS bench/influence_bench.py bench/policy_net.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -165,6 +172,12 @@ if(CATKIN_ENABLE_TESTING)
   foreach(ros_test test_influence_nodes test_influence_faults)
     target_include_directories(${ros_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   endforeach()
+
+  # bench/policy_net.py (Python port of PolicyNet's forward) against the C++ forward.
+  catkin_add_gtest(test_python_port test/test_python_port.cpp)
+  target_link_libraries(test_python_port ftncfm_guide_tools gtest_main)
+  target_compile_definitions(test_python_port PRIVATE
+    FTNCFM_POLICY_NET_PY="${PROJECT_SOURCE_DIR}/bench/policy_net.py")
 
   # Two hosts as network namespaces (needs root; reports SKIPPED with the reason otherwise).
   set(two_hosts_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/netns-two_hosts_netns.xml)

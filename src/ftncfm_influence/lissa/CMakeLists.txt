@@ -22,19 +22,11 @@ target_compile_options(ftncfm_lissa PRIVATE -Wall -Wextra -Werror)
 # Torch's imported targets carry its include dirs as SYSTEM, so its headers do not trip -Werror.
 target_link_libraries(ftncfm_lissa PUBLIC ${TORCH_LIBRARIES})
 
-add_executable(influence_bench ${FTNCFM_LISSA_DIR}/bench/influence_bench.cpp)
-target_compile_options(influence_bench PRIVATE -Wall -Wextra -Werror)
-target_link_libraries(influence_bench ftncfm_lissa)
-
 if(DEFINED CATKIN_PACKAGE_LIB_DESTINATION)
   install(TARGETS ftncfm_lissa
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-  install(TARGETS influence_bench
-    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-  install(PROGRAMS ${FTNCFM_LISSA_DIR}/bench/influence_bench.py
-    DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   install(DIRECTORY ${FTNCFM_LISSA_DIR}/include/${PROJECT_NAME}/
     DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 endif()

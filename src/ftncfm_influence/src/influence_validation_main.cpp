@@ -5,7 +5,7 @@
 //   influence_validation [--out PATH] [--dataset data/demo.ftds] [--guide CKPT | --save-guide CKPT]
 //     [--full-data docs/results/full_data.json | --standard-steps N] [--task NAME]
 //     [--hessian-samples N] [--scored-samples N] [--threads N] [--seed S] [--no-repeats4]
-//     [--one-task]
+//     [--all-tasks]
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -71,7 +71,7 @@ struct Options {
   int threads = 2;
   uint64_t seed = 0;
   bool repeats4 = true;
-  bool all_tasks = true;  // seed agreement on every task, not only the CG task
+  bool all_tasks = false;  // --all-tasks: seed agreement on every task, not only the CG task
 };
 
 Options parse(int argc, char** argv) {
@@ -82,24 +82,36 @@ Options parse(int argc, char** argv) {
       o.repeats4 = false;
       continue;
     }
-    if (arg == "--one-task") {
-      o.all_tasks = false;
+    if (arg == "--all-tasks") {
+      o.all_tasks = true;
       continue;
     }
     if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
     const std::string v = argv[++i];
-    if (arg == "--out") o.out = v;
-    else if (arg == "--dataset") o.dataset = v;
-    else if (arg == "--guide") o.guide = v;
-    else if (arg == "--save-guide") o.save_guide = v;
-    else if (arg == "--full-data") o.full_data = v;
-    else if (arg == "--standard-steps") o.standard_steps = std::stoll(v);
-    else if (arg == "--task") o.task = v;
-    else if (arg == "--hessian-samples") o.hessian_samples = std::stoll(v);
-    else if (arg == "--scored-samples") o.scored_samples = std::stoll(v);
-    else if (arg == "--threads") o.threads = std::stoi(v);
-    else if (arg == "--seed") o.seed = std::stoull(v);
-    else throw std::invalid_argument("unknown argument " + arg);
+    if (arg == "--out")
+      o.out = v;
+    else if (arg == "--dataset")
+      o.dataset = v;
+    else if (arg == "--guide")
+      o.guide = v;
+    else if (arg == "--save-guide")
+      o.save_guide = v;
+    else if (arg == "--full-data")
+      o.full_data = v;
+    else if (arg == "--standard-steps")
+      o.standard_steps = std::stoll(v);
+    else if (arg == "--task")
+      o.task = v;
+    else if (arg == "--hessian-samples")
+      o.hessian_samples = std::stoll(v);
+    else if (arg == "--scored-samples")
+      o.scored_samples = std::stoll(v);
+    else if (arg == "--threads")
+      o.threads = std::stoi(v);
+    else if (arg == "--seed")
+      o.seed = std::stoull(v);
+    else
+      throw std::invalid_argument("unknown argument " + arg);
   }
   if (o.threads < 1) throw std::invalid_argument("--threads must be >= 1");
   return o;
@@ -130,8 +142,8 @@ int main(int argc, char** argv) {
     const auto small = fi::run_small_model_checks(o.seed);
     say("small models: lissa_cosine_exact " + std::to_string(small.lissa_cosine_exact) +
         ", exact-Hessian option " + std::to_string(small.lissa_cosine_exact_hessian) +
-        ", score_pearson_exact " + std::to_string(small.score_pearson_exact) +
-        ", loo_spearman " + std::to_string(small.loo_spearman));
+        ", score_pearson_exact " + std::to_string(small.score_pearson_exact) + ", loo_spearman " +
+        std::to_string(small.loo_spearman));
 
     // 2. The default guide model on the default data set.
     ftncfm::DatasetCacheInfo info;
@@ -143,9 +155,8 @@ int main(int argc, char** argv) {
         return ftncfm::PolicyModel::load(o.guide);
       }
       ftncfm::GuideTrainingSettings settings;
-      settings.standard_steps = o.standard_steps > 0
-                                    ? o.standard_steps
-                                    : ftncfm::standardStepsFromBaseline(o.full_data);
+      settings.standard_steps =
+          o.standard_steps > 0 ? o.standard_steps : ftncfm::standardStepsFromBaseline(o.full_data);
       settings.threads = o.threads;
       say("training the guide model: " + std::to_string(settings.steps()) + " steps (" +
           std::to_string(settings.fraction) + " x " + std::to_string(settings.standard_steps) +
@@ -154,9 +165,8 @@ int main(int argc, char** argv) {
       if (!o.save_guide.empty()) guide.model.save(o.save_guide);
       guide_json = {{"trained_here", true},
                     {"standard_steps", settings.standard_steps},
-                    {"standard_steps_from", o.standard_steps > 0
-                                                ? std::string("--standard-steps")
-                                                : o.full_data + " train_steps"},
+                    {"standard_steps_from", o.standard_steps > 0 ? std::string("--standard-steps")
+                                                                 : o.full_data + " train_steps"},
                     {"fraction", settings.fraction},
                     {"steps", guide.steps},
                     {"learning_rate", settings.learning_rate},
@@ -190,8 +200,8 @@ int main(int argc, char** argv) {
     }
     const std::vector<int64_t> all_train(data.train_indices.begin(), data.train_indices.end());
     const auto hessian_set = subsample(all_train, o.hessian_samples, o.seed + 101);
-    const auto scored = subsample(ofTask(data, data.train_indices, task), o.scored_samples,
-                                  o.seed + 202);
+    const auto scored =
+        subsample(ofTask(data, data.train_indices, task), o.scored_samples, o.seed + 202);
 
     auto problem = ftncfm::makePolicyProblem(model, data);
     fi::ModelCheckOptions checks_options;
@@ -202,8 +212,8 @@ int main(int argc, char** argv) {
     say("guide model checks on task " + task + ": " + std::to_string(validation.size()) +
         " validation samples, Hessian on " + std::to_string(hessian_set.size()) +
         " training samples, " + std::to_string(scored.size()) + " scored");
-    const auto checks = fi::run_model_checks(problem, hessian_set, validation, scored,
-                                             checks_options, say);
+    const auto checks =
+        fi::run_model_checks(problem, hessian_set, validation, scored, checks_options, say);
 
     // The seed agreement on the other tasks too (no CG: each costs two LiSSA runs and scoring).
     json per_task = json::object();
@@ -244,16 +254,21 @@ int main(int argc, char** argv) {
         {"lissa_seconds", checks.defaults.lissa_seconds},
         {"scoring_seconds", checks.defaults.scoring_seconds}};
     json j50 = guide_lissa;
-    j50["reference"] = "conjugate gradient on (H + d s I) x = g_val, full-batch H on the Hessian samples";
+    j50["reference"] =
+        "conjugate gradient on (H + d s I) x = g_val, full-batch H on the Hessian samples";
     j50["cg_iterations"] = checks.cg_iterations;
     j50["cg_relative_residual"] = checks.cg_relative_residual;
     j50["cg_tolerance"] = checks_options.cg_tolerance;
     j50["cg_seconds"] = checks.cg_seconds;
     json seeds = guide_lissa;
     seeds["seeds"] = {lissa.seed, checks_options.second_seed};
-    seeds["compared"] = "Score_base of the scored samples (Spearman); each seed draws its own minibatches and power-iteration probe";
+    seeds["compared"] =
+        "Score_base of the scored samples (Spearman); each seed draws its own minibatches and "
+        "power-iteration probe";
     if (o.all_tasks) {
-      seeds["per_task"] = "seed_spearman_per_task: the same on every task (its own validation samples, its own training samples scored); seed_spearman_min_over_tasks is the worst";
+      seeds["per_task"] =
+          "seed_spearman_per_task: the same on every task (its own validation samples, its own "
+          "training samples scored); seed_spearman_min_over_tasks is the worst";
     }
 
     const json small_exact = {

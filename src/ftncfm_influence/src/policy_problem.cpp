@@ -63,4 +63,32 @@ influence::RegressionProblem makePolicyProblem(PolicyModel& model, const Dataset
   return problem;
 }
 
+influence::RegressionProblem makeEncodedPolicyProblem(PolicyModel& model, const Dataset& data,
+                                                      const std::vector<size_t>& rows) {
+  PolicyNetImpl& net = model.net();
+  net.eval();
+  const Batch encoded = model.encoder().encode(data, rows);
+  const auto n = static_cast<int64_t>(rows.size());
+  auto checked = [n](const at::Tensor& idx) {
+    const auto rows_idx = idx.to(at::kLong);
+    if (rows_idx.numel() > 0 &&
+        (rows_idx.min().item<int64_t>() < 0 || rows_idx.max().item<int64_t>() >= n)) {
+      throw std::out_of_range("encoded policy problem: index outside the " + std::to_string(n) +
+                              " encoded samples");
+    }
+    return rows_idx;
+  };
+  influence::RegressionProblem problem;
+  for (const auto& p : net.parameters()) problem.params.push_back(p);
+  problem.size = n;
+  problem.l2 = 0.0;
+  problem.predict = [&net, encoded, checked](const at::Tensor& idx) {
+    return net.forward(encoded.index(checked(idx)));
+  };
+  problem.target = [encoded, checked](const at::Tensor& idx) {
+    return encoded.action.index_select(0, checked(idx));
+  };
+  return problem;
+}
+
 }  // namespace ftncfm

@@ -73,5 +73,19 @@ TEST_F(PolicyProblemTest, OutOfRangeIndexIsAClearError) {
   EXPECT_THROW(problem.target(bad), std::out_of_range);
 }
 
+TEST_F(PolicyProblemTest, EncodedOnceGivesTheSameScoresAsEncodingEachBatch) {
+  const auto problem = makePolicyProblem(model_, data_);
+  const std::vector<size_t> rows = {3, 1, 20, 7, 30, 12};
+  const auto encoded = makeEncodedPolicyProblem(model_, data_, rows);
+  ASSERT_EQ(encoded.size, static_cast<int64_t>(rows.size()));
+  const auto u = seededDirection(influence::parameter_count(problem), 9);
+  const std::vector<int64_t> by_sample(rows.begin(), rows.end());
+  const auto expected = influence::directional_derivatives(problem, u, by_sample, {4});
+  const auto got = influence::directional_derivatives(encoded, u, {0, 1, 2, 3, 4, 5}, {4});
+  ASSERT_EQ(got.size(), expected.size());
+  for (size_t k = 0; k < got.size(); ++k) EXPECT_EQ(got[k], expected[k]) << "row " << k;
+  EXPECT_THROW(encoded.predict(influence::index_tensor({6})), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace ftncfm

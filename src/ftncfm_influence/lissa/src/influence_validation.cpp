@@ -184,8 +184,8 @@ ModelChecks run_model_checks(const RegressionProblem& problem, const std::vector
 
   // The first LiSSA run fixes d s; CG then solves exactly that system.
   LissaResult first;
-  c.defaults = agreement(problem, v, train, scored, options, options.lissa.repeats, at::Tensor(),
-                         &first);
+  c.defaults =
+      agreement(problem, v, train, scored, options, options.lissa.repeats, at::Tensor(), &first);
   c.scale = first.scale;
   c.damping = first.damping;
   c.effective_damping = first.effective_damping;
@@ -196,9 +196,9 @@ ModelChecks run_model_checks(const RegressionProblem& problem, const std::vector
   say("LiSSA scale " + std::to_string(c.scale) + ", d*s " + std::to_string(c.effective_damping) +
       "; seed_spearman " + std::to_string(c.defaults.seed_spearman));
   const auto start = std::chrono::steady_clock::now();
-  auto cg = conjugate_gradient(problem, train, v, options.lissa.hessian, first.effective_damping,
-                               options.cg_max_iterations, options.cg_tolerance,
-                               options.cg_chunk_size);
+  auto cg =
+      conjugate_gradient(problem, train, v, options.lissa.hessian, first.effective_damping,
+                         options.cg_max_iterations, options.cg_tolerance, options.cg_chunk_size);
   c.cg_seconds = seconds_since(start);
   c.cg_iterations = cg.iterations;
   c.cg_relative_residual = cg.relative_residual;
@@ -211,8 +211,7 @@ ModelChecks run_model_checks(const RegressionProblem& problem, const std::vector
     auto fixed = options;
     fixed.lissa.scale = first.scale;
     fixed.lissa.damping = first.damping;
-    c.extra.push_back(
-        agreement(problem, v, train, scored, fixed, repeats, cg.solution, nullptr));
+    c.extra.push_back(agreement(problem, v, train, scored, fixed, repeats, cg.solution, nullptr));
     say(describe(c.extra.back()));
   }
   return c;

@@ -67,8 +67,8 @@ ConjugateGradientResult conjugate_gradient(const RegressionProblem& problem,
   std::vector<at::Tensor> chunks;
   for (int64_t begin = 0; begin < n; begin += chunk_size) {
     const auto end = std::min(n, begin + chunk_size);
-    chunks.push_back(index_tensor(std::vector<int64_t>(indices.begin() + begin,
-                                                       indices.begin() + end)));
+    chunks.push_back(
+        index_tensor(std::vector<int64_t>(indices.begin() + begin, indices.begin() + end)));
   }
   auto apply = [&](const at::Tensor& x) {
     auto hx = at::zeros_like(x);

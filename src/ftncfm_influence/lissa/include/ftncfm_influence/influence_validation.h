@@ -37,10 +37,10 @@ struct SmallModelChecks {
   double exact_seconds = 0.0, pearson_seconds = 0.0, loo_seconds = 0.0;
 };
 // Settings of the small checks (written next to their figures).
-constexpr int64_t kExactCheckDepth = 1500;     // lissa_cosine_exact: full batch
-constexpr int64_t kPearsonCheckDepth = 1000;   // score_pearson_exact: minibatch 32, R = 4
+constexpr int64_t kExactCheckDepth = 1500;    // lissa_cosine_exact: full batch
+constexpr int64_t kPearsonCheckDepth = 1000;  // score_pearson_exact: minibatch 32, R = 4
 constexpr int64_t kPearsonCheckRepeats = 4;
-constexpr int64_t kLooCheckDepth = 400;        // loo_spearman: full batch, d = 1e-4
+constexpr int64_t kLooCheckDepth = 400;  // loo_spearman: full batch, d = 1e-4
 constexpr double kLooCheckDamping = 1e-4;
 SmallModelChecks run_small_model_checks(uint64_t seed);
 
@@ -59,10 +59,10 @@ struct ModelCheckOptions {
 };
 struct LissaAgreement {
   int64_t repeats = 1;
-  double j50_cosine_cg = 0.0;   // cosine(LiSSA s_val, CG s_val)
-  double seed_spearman = 0.0;   // Spearman(Score_base seed a, Score_base seed b)
-  double lissa_seconds = 0.0;   // one s_val (of the first seed), incl. the scale estimate
-  double scoring_seconds = 0.0; // scoring all `scored` samples once
+  double j50_cosine_cg = 0.0;    // cosine(LiSSA s_val, CG s_val)
+  double seed_spearman = 0.0;    // Spearman(Score_base seed a, Score_base seed b)
+  double lissa_seconds = 0.0;    // one s_val (of the first seed), incl. the scale estimate
+  double scoring_seconds = 0.0;  // scoring all `scored` samples once
 };
 struct ModelChecks {
   LissaAgreement defaults;            // at options.lissa.repeats
