@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "ftncfm_core/model_config_json.h"
 #include "ftncfm_core/policy_model.h"
 
 namespace ftncfm {
@@ -14,7 +15,6 @@ namespace ftncfm {
 std::string globalGeneratorState();
 void setGlobalGeneratorState(const std::string& bytes);
 
-nlohmann::json configJson(const ModelConfig& config);
 nlohmann::json modelHeader(const PolicyModel& model);
 std::string weightsBlob(const PolicyModel& model);
 // `path` only names the file in errors.

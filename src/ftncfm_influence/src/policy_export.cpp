@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "ftncfm_core/model_config_json.h"
 #include "ftncfm_core/policy_net.h"
 
 namespace ftncfm {
@@ -23,28 +24,14 @@ void writeTensor(const std::string& path, const torch::Tensor& t) {
   writeBytes(path, c.data_ptr(), c.nbytes());
 }
 
-// Every field, so the Python side can rebuild the network or refuse what it does not know.
-// Strides resolved (cnnStride), so the port needs no copy of the default rule.
-nlohmann::json configJson(const ModelConfig& c) {
+// Every field, so the Python side can rebuild the network or refuse what it does not know;
+// strides resolved (cnnStride), so the port needs no copy of the default rule.
+nlohmann::json exportedConfigJson(const ModelConfig& c) {
+  nlohmann::json j = configJson(c);
   std::vector<int> strides;
   for (size_t i = 0; i < c.cnn_channels.size(); ++i) strides.push_back(c.cnnStride(i));
-  return {{"image_encoder", c.image_encoder},
-          {"image_width", c.image_width},
-          {"image_height", c.image_height},
-          {"cnn_channels", c.cnn_channels},
-          {"cnn_strides", strides},
-          {"coordinate_channels", c.coordinate_channels},
-          {"keypoints", c.keypoints},
-          {"d_model", c.d_model},
-          {"heads", c.heads},
-          {"layers", c.layers},
-          {"feedforward", c.feedforward},
-          {"dropout", c.dropout},
-          {"max_instruction_tokens", c.max_instruction_tokens},
-          {"action_hidden", c.action_hidden},
-          {"state_dim", c.state_dim},
-          {"action_dim", c.action_dim},
-          {"vocabulary_size", c.vocabulary_size}};
+  j["cnn_strides"] = strides;
+  return j;
 }
 
 }  // namespace
@@ -72,7 +59,7 @@ void exportPolicyForPython(PolicyModel& model, const Dataset& data,
     torch::NoGradGuard no_grad;
     writeTensor(dir + "/outputs.f32", net.forward(batch));
   }
-  const nlohmann::json meta = {{"config", configJson(model.config())},
+  const nlohmann::json meta = {{"config", exportedConfigJson(model.config())},
                                {"parameters", parameters},
                                {"parameter_count", model.parameterCount()},
                                {"samples", indices.size()}};
