@@ -6,7 +6,7 @@
 # interruption and it continues where it stopped (recording and ingest are skipped when done,
 # training resumes from its training state, evaluation from its JSONL).
 #   bash scripts/with-ros.sh bash scripts/full_data_baseline.sh      (or: make baseline)
-# Parameters (environment): SEEDS="42 123 1024" EPISODES=20 CONTROL_EPISODES=10 THREADS=2
+# Parameters (environment): SEEDS="42 123 1024" EPISODES=20 CONTROL_EPISODES=10 THREADS=1 PARALLEL=2
 #   LR BATCH MAX_STEPS EVAL_EVERY PATIENCE AUGMENT GUIDE_FRACTION (defaults below, see
 #   docs/results.md for why they differ from the SPEC's optimizer defaults), FTNCFM_DATA=data.
 set -eo pipefail
@@ -17,12 +17,15 @@ out="$data/full_data_baseline"
 SEEDS="${SEEDS:-42 123 1024}"
 EPISODES="${EPISODES:-20}"
 CONTROL_EPISODES="${CONTROL_EPISODES:-10}"
-THREADS="${THREADS:-2}"
+# One torch thread per training and PARALLEL trainings at once: on 2 cores two 1-thread runs
+# train more samples per second in total than one 2-thread run (small convs do not scale).
+THREADS="${THREADS:-1}"
+PARALLEL="${PARALLEL:-2}"
 LR="${LR:-5e-4}"
 BATCH="${BATCH:-64}"
-MAX_STEPS="${MAX_STEPS:-3000}"
+MAX_STEPS="${MAX_STEPS:-12000}"
 EVAL_EVERY="${EVAL_EVERY:-100}"
-PATIENCE="${PATIENCE:-5}"
+PATIENCE="${PATIENCE:-20}"
 AUGMENT="${AUGMENT:-0}"
 GUIDE_FRACTION="${GUIDE_FRACTION:-0.10}"
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
@@ -64,7 +67,8 @@ train() {
   [ -f "$dir/state.ckpt" ] && resume=(--resume "$dir/state.ckpt") && log "  resuming $dir"
   "$bin/ftncfm_core/ftncfm_train" "${train_args[@]}" --seed "$seed" --out "$dir/policy.ckpt" \
     --state "$dir/state.ckpt" --result "$dir/result.json" "${resume[@]}" "$@" \
-    2>&1 | tee -a "$dir/train.log"
+    >>"$dir/train.log" 2>&1
+  tail -n 1 "$dir/train.log"
 }
 
 evaluate() {  # evaluate LABEL EPISODES ARGS...
@@ -75,9 +79,22 @@ evaluate() {  # evaluate LABEL EPISODES ARGS...
 }
 
 first_seed="${SEEDS%% *}"
+log "3/6 policy seeds $SEEDS, $PARALLEL at a time (convergence rule: eval every $EVAL_EVERY," \
+  "patience $PATIENCE, cap $MAX_STEPS; progress in $out/seed*/train.log)"
+running=0
 for seed in $SEEDS; do
-  log "3/6 policy seed $seed (convergence rule: eval every $EVAL_EVERY, patience $PATIENCE, cap $MAX_STEPS)"
-  train "seed$seed" "$seed"
+  train "seed$seed" "$seed" &
+  running=$((running + 1))
+  if [ "$running" -ge "$PARALLEL" ]; then
+    wait -n
+    running=$((running - 1))
+  fi
+done
+wait
+for seed in $SEEDS; do
+  [ -f "$out/seed$seed/result.json" ] || { log "training seed $seed failed (see its train.log)"; exit 1; }
+done
+for seed in $SEEDS; do
   log "4/6 closed-loop evaluation of seed $seed ($EPISODES episodes per task)"
   evaluate "seed$seed" "$EPISODES" --policy "checkpoint:$out/seed$seed/policy.ckpt"
   if [ "$seed" = "$first_seed" ]; then
