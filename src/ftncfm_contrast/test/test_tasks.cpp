@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "ftncfm_contrast/evaluation.h"
 #include "ftncfm_contrast/expert_policy.h"
@@ -144,6 +145,56 @@ TEST(Tasks, ActionsAreValidated) {
   EXPECT_GT(env.endEffectorPose().pos[0] - x0, 0.05);
   EXPECT_EQ(env.stepCount(), 5);
   EXPECT_NEAR(env.simTime(), 0.5, 1e-9);
+}
+
+// The header and the comma-separated cells of every row of a CSV file.
+std::pair<std::string, std::vector<std::vector<std::string>>> readCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::stringstream stream(line);
+    rows.emplace_back();
+    for (std::string cell; std::getline(stream, cell, ',');) rows.back().push_back(cell);
+  }
+  return {header, rows};
+}
+
+TEST(Evaluation, TraceRecordsEveryStepWithTheExpertsActionOnTheSameState) {
+  const std::string path = testing::TempDir() + "/eval_trace.csv";
+  std::remove(path.c_str());
+  EvaluationOptions options;
+  options.tasks = {"pick_ball_into_bowl"};
+  options.episodes_per_task = 1;
+  options.render = noRendering();
+  options.trace_csv = path;
+  const PolicyFactory expert = [](const SimEnv& env, uint64_t) {
+    return std::make_unique<ExpertPolicy>(&env);
+  };
+  const EvaluationReport report = evaluate("expert", expert, options);
+  const auto [header, rows] = readCsv(path);
+  EXPECT_EQ(header.rfind("policy,task,seed,step,ee_x", 0), 0u);
+  ASSERT_EQ(rows.size(), static_cast<size_t>(report.tasks.at("pick_ball_into_bowl").mean_steps));
+  for (size_t t = 0; t < rows.size(); ++t) {
+    ASSERT_EQ(rows[t].size(), 18u);
+    EXPECT_EQ(rows[t][3], std::to_string(t));
+    // The traced policy is the expert itself: its action and the shadow expert's agree.
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(rows[t][10 + i], rows[t][14 + i]) << "step " << t;
+  }
+  // A random policy's trace shows the expert disagreeing with it.
+  const PolicyFactory random = [](const SimEnv&, uint64_t seed) {
+    return std::make_unique<RandomPolicy>(seed);
+  };
+  evaluate("random", random, options);
+  int disagreements = 0;
+  for (const auto& row : readCsv(path).second) {
+    ASSERT_EQ(row.size(), 18u);
+    disagreements += row[10] != row[14] ? 1 : 0;
+  }
+  EXPECT_GT(disagreements, 10);
+  options.trace_csv = testing::TempDir() + "/no/such/dir/trace.csv";
+  EXPECT_THROW(evaluate("expert", expert, options), std::runtime_error);
 }
 
 TEST(Evaluation, ResumesFromTheResultsFile) {
