@@ -14,7 +14,7 @@ for bench in $BENCHES; do
   case "$bench" in
     sim)
       log "sim_bench -> $results/sim_bench.json"
-      "$bin/ftncfm_contrast/sim_bench" ;;
+      "$bin/ftncfm_sim/sim_bench" ;;
     train)
       log "train_bench -> $results/train_bench.json (+ ingest_bench.json train_samples_per_second)"
       "$bin/ftncfm_core/train_bench" --threads 2 --runs 5 --steps 10 --batch 256 \

@@ -16,7 +16,7 @@ echo "[demo] stages today: 1 record demonstrations -> 2 ingest -> 3 train a poli
 echo "[demo] not wired into the demo yet: LiSSA influence, counterexamples, NCFM distillation (later issues)."
 
 echo "[demo] 1/4 demonstration data set 'demo' (scripted experts, fixed seeds, cached in $data/demo)"
-"$bin/ftncfm_contrast/ftncfm_record" --set demo --dir "$data/demo"
+"$bin/ftncfm_sim/ftncfm_record" --set demo --dir "$data/demo"
 first_bag=$(ls "$data"/demo/*.bag | head -n 1)
 echo "[demo] $(ls "$data"/demo/*.bag | wc -l) bags; the first one:"
 rosbag info "$first_bag"
@@ -35,7 +35,7 @@ echo "[demo] 3/4 train a policy for $steps steps on the demo set (a short budget
   --threads 2 --seed 42 --lr 5e-4 --batch 64 --budget-steps "$steps" --log-every 50
 
 echo "[demo] 4/4 closed-loop evaluation ($episodes evaluation seeds per task, disjoint from demo seeds)"
-"$bin/ftncfm_contrast/ftncfm_evaluate" --policy expert --policy random --episodes "$episodes"
-"$bin/ftncfm_contrast/ftncfm_evaluate" --policy "checkpoint:$out/policy.ckpt" --name demo_policy \
+"$bin/ftncfm_sim/ftncfm_evaluate" --policy expert --policy random --episodes "$episodes"
+"$bin/ftncfm_sim/ftncfm_evaluate" --policy "checkpoint:$out/policy.ckpt" --name demo_policy \
   --episodes "$episodes"
 echo "[demo] done. The full-data baseline: make baseline (docs/results.md)."

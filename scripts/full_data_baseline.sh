@@ -35,7 +35,7 @@ mkdir -p "$out"
 log() { echo "[baseline $(date +%H:%M:%S)] $*"; }
 
 log "1/6 benchmark demonstrations (cached in $data/benchmark)"
-"$bin/ftncfm_contrast/ftncfm_record" --set benchmark --dir "$data/benchmark"
+"$bin/ftncfm_sim/ftncfm_record" --set benchmark --dir "$data/benchmark"
 
 cache="$data/benchmark.ftds"
 cache_fresh=0
@@ -74,7 +74,7 @@ train() {
 evaluate() {  # evaluate LABEL EPISODES ARGS...
   local label="$1" episodes="$2"
   shift 2
-  "$bin/ftncfm_contrast/ftncfm_evaluate" --name "$label" --episodes "$episodes" \
+  "$bin/ftncfm_sim/ftncfm_evaluate" --name "$label" --episodes "$episodes" \
     --results-jsonl "$out/episodes.jsonl" --threads 1 "$@"
 }
 

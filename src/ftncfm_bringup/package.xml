@@ -7,7 +7,7 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
-  <exec_depend>ftncfm_contrast</exec_depend>
+  <exec_depend>ftncfm_sim</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
