@@ -7,6 +7,11 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
-  <depend>ftncfm_core</depend>
-  <depend>ftncfm_msgs</depend>
+  <!-- The ROS-free distillation library (LibTorch from Debian's libtorch-dev). -->
+  <depend>libtorch-dev</depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <!-- The bench runs src/tools/ncfm_reference.py on Debian's python3-torch. -->
+  <exec_depend>python3-torch</exec_depend>
+  <test_depend>rosunit</test_depend>
+  <test_depend>python3-torch</test_depend>
 </package>

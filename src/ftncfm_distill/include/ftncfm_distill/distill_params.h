@@ -1,0 +1,132 @@
+// Every parameter of stage 3 (SPEC, "Stage 3: influence-weighted NCFM"), with its default.
+// Torch-free, so nodes and tools can read and print parameters without compiling LibTorch headers.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace ftncfm {
+namespace distill {
+
+// How the real side's characteristic function is formed (both agree in expectation).
+enum class RealSide {
+  kWeighted,  // sum_i p_i exp(i t^T h_i) over all of the task's training samples (p renormalized
+              // per task)
+  kSampled,   // a minibatch of real_batch samples drawn by p with replacement, then a plain mean
+};
+
+// The normalization after each of psi's Linear layers.
+enum class PsiNorm {
+  kLayerNorm,  // the paper's SampleNet
+  kBatchNorm,  // the NCFM code's option (statistics over the batch of noise vectors)
+};
+
+// How the learnable synthetic tensors start.
+enum class SyntheticInit {
+  kRealByP,   // copies of real samples drawn by p without replacement (the SPEC default)
+  kGaussian,  // images N(0.5, init_noise_std) clamped to [0, 1]; states and actions N(mean, std) of
+              // the task's real samples (per dimension)
+};
+
+// Learning-rate schedule; the rate is a pure function of the iteration (resumes need no state).
+enum class LrSchedule {
+  kConstant,
+  kCosine,  // lr * (f + (1 - f) * (1 + cos(pi * i / max_iterations)) / 2), f = min_lr_fraction
+  kStep,    // lr * gamma^(floor(i / step_size))
+};
+
+struct ScheduleParams {
+  LrSchedule kind = LrSchedule::kCosine;
+  double min_lr_fraction = 0.1;  // kCosine: the rate at the cap as a fraction of lr
+  int64_t step_size = 500;       // kStep: iterations between decays
+  double gamma = 0.5;            // kStep: decay factor
+};
+
+// The characteristic-function loss (NCFM reference): mean_k sqrt(alpha amp_k + beta pha_k).
+struct CfLossParams {
+  double alpha = 0.5;  // weight of the amplitude term
+  double beta = 0.5;   // weight of the phase term (SPEC's beta_p)
+  double phase_clamp =
+      1e-12;  // pha is clamped below at this (float round-off makes it slightly < 0)
+};
+
+// The sampling network psi: noise [K, D] -> frequencies t [K, D].
+struct PsiParams {
+  PsiNorm norm = PsiNorm::kLayerNorm;
+  int64_t frequencies = 1024;    // K, the number of frequencies per iteration (NCFM: 1024 to 4096)
+  double frequency_scale = 1.0;  // t = scale * psi(noise); Tanh bounds each component to [-1, 1]
+};
+
+struct DistillParams {
+  // Budget: |D_synth| / |D_real| in samples, split over tasks in proportion (taskBudgets()).
+  double ratio = 0.05;
+  uint64_t seed = 42;  // every random choice (init, psi init, noise, minibatches) derives from it
+
+  // Stopping: the iteration cap, and a plateau rule over window means of the loss.
+  int64_t max_iterations = 2000;
+  int64_t plateau_window = 100;           // iterations per window; 0 disables the plateau rule
+  int64_t plateau_patience = 3;           // stop after this many windows without improvement
+  double plateau_min_improvement = 0.01;  // relative improvement of a window mean over the best
+
+  // Per-iteration work: a synthetic minibatch per task (cost independent of the ratio) and the
+  // real side.
+  int64_t synthetic_batch = 32;  // per task; all of a task's synthetic samples when it has fewer
+  RealSide real_side = RealSide::kWeighted;
+  int64_t real_batch = 256;  // per task, kSampled only
+
+  SyntheticInit init = SyntheticInit::kRealByP;
+  double init_noise_std = 0.2;  // kGaussian: std of the image noise around 0.5
+
+  CfLossParams loss;
+  PsiParams psi;
+
+  // Descent on the synthetic tensors: AdamW. Weight decay defaults to 0 because decoupled decay
+  // pulls pixels towards black and states towards 0; it is there for completeness.
+  double synthetic_lr = 0.01;
+  double synthetic_beta1 = 0.9;
+  double synthetic_beta2 = 0.999;
+  double synthetic_weight_decay = 0.0;
+  ScheduleParams synthetic_schedule;
+
+  // Ascent on psi: SGD with momentum (the NCFM reference).
+  double psi_lr = 0.01;
+  double psi_momentum = 0.9;
+  double psi_weight_decay = 0.0;
+  ScheduleParams psi_schedule;
+
+  // Real features are computed once (the feature network is frozen) in chunks of this size.
+  int64_t feature_chunk = 256;
+
+  // Checkpoints: written atomically every checkpoint_every iterations, at the end and on cancel;
+  // an empty path disables them. A run whose checkpoint exists resumes from it (resume = true).
+  std::string checkpoint_path;
+  int64_t checkpoint_every = 100;
+  bool resume = true;
+
+  // Where every tensor lives ("cpu", "cuda", "cuda:1"); random draws are made on the CPU and moved,
+  // so a run is the same sequence of choices on any device.
+  std::string device = "cpu";
+};
+
+// Names of the enums as written in JSON and on command lines; parse*() throw on an unknown name.
+std::string toString(RealSide value);
+std::string toString(PsiNorm value);
+std::string toString(SyntheticInit value);
+std::string toString(LrSchedule value);
+RealSide parseRealSide(const std::string& name);
+PsiNorm parsePsiNorm(const std::string& name);
+SyntheticInit parseSyntheticInit(const std::string& name);
+LrSchedule parseLrSchedule(const std::string& name);
+
+// Throws std::invalid_argument with the reason when a value is out of range (ratio outside (0, 1],
+// non-positive sizes, negative rates, ...).
+void validate(const DistillParams& params);
+
+// Every parameter as a JSON object text (for manifests and checkpoints).
+std::string paramsJson(const DistillParams& params);
+// The parameters a checkpoint's trajectory depends on (all but the checkpoint path and period,
+// resume and the device), as JSON text: a resume refuses a checkpoint whose text differs.
+std::string trajectoryJson(const DistillParams& params);
+
+}  // namespace distill
+}  // namespace ftncfm

@@ -1,0 +1,44 @@
+// The learnable synthetic samples of one task (the implicit generator of SPEC Stage 3): images,
+// states and actions as leaf tensors that the descent step optimizes directly.
+#pragma once
+
+#include <ATen/core/Tensor.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ftncfm_distill/distill_params.h"
+#include "ftncfm_distill/real_task_data.h"
+
+namespace ftncfm {
+namespace distill {
+
+struct SyntheticTask {
+  int64_t task_index = 0;  // the task every sample belongs to
+  std::string task;
+  std::string instruction;  // every sample carries the task's instruction
+  at::Tensor images;        // [M, 3, H, W] float in [0, 1] (clamped after every step)
+  at::Tensor states;        // [M, S]
+  at::Tensor actions;       // [M, A]
+  // kRealByP: the real row each sample started from; empty for kGaussian.
+  std::vector<int64_t> init_rows;
+
+  int64_t size() const { return images.defined() ? images.size(0) : 0; }
+};
+
+// budget samples for one task, as float32 leaf tensors with requires_grad on device:
+// - kRealByP: copies of real rows drawn by p without replacement (with replacement only when the
+//   budget exceeds the number of samples with p > 0), so the set starts where p puts its mass;
+// - kGaussian: images N(0.5, noise_std) clamped to [0, 1], states and actions N(mean, std) per
+//   dimension of the task's real samples.
+// All draws use a CPU generator seeded with seed.
+SyntheticTask initializeSyntheticTask(const RealTaskData& real, int64_t budget, SyntheticInit init,
+                                      double noise_std, uint64_t seed,
+                                      const std::string& device = "cpu");
+
+// Real images as float in [0, 1] (uint8 divided by 255, float as is).
+at::Tensor imagesAsFloat(const at::Tensor& images);
+
+}  // namespace distill
+}  // namespace ftncfm
