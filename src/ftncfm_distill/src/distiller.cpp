@@ -117,6 +117,14 @@ struct Distiller::Impl {
   std::unique_ptr<torch::optim::SGD> psi_optimizer;
   int64_t iteration = 0;
   double last_loss = 0.0;
+  // Of the last iteration, for progress (not part of the checkpointed state).
+  struct Stats {
+    std::vector<double> task_losses;
+    double frequency_norm_mean = 0.0;
+    double frequency_norm_std = 0.0;
+    double synthetic_lr = 0.0;
+    double psi_lr = 0.0;
+  } stats;
   bool plateaued = false;
   bool resumed = false;
 
@@ -169,6 +177,7 @@ struct Distiller::Impl {
     const at::Tensor t = frequencies.detach().requires_grad_(true);
     const double tasks = static_cast<double>(real.size());
     double total = 0.0;
+    stats.task_losses.assign(real.size(), 0.0);
     for (size_t k = 0; k < real.size(); ++k) {
       CharacteristicFunction real_cf;
       if (params.real_side == RealSide::kWeighted) {
@@ -192,23 +201,28 @@ struct Distiller::Impl {
       }
       const at::Tensor synthetic_features =
           normalizeFeatures(network.features(images, states, actions, task.task_index));
-      const at::Tensor loss =
-          cfLoss(real_cf, characteristicFunction(synthetic_features, t), params.loss) / tasks;
+      const at::Tensor task_loss =
+          cfLoss(real_cf, characteristicFunction(synthetic_features, t), params.loss);
+      const at::Tensor loss = task_loss / tasks;
       loss.backward();
       total += loss.item<double>();
+      stats.task_losses[k] = task_loss.item<double>();
     }
     frequencies.backward(-t.grad());
+    const at::Tensor norms = t.detach().norm(2, {1});
+    stats.frequency_norm_mean = norms.mean().item<double>();
+    stats.frequency_norm_std = norms.numel() > 1 ? norms.std().item<double>() : 0.0;
     return total;
   }
 
   double step() {
     prepareRealFeatures({});
-    setLearningRate<torch::optim::AdamWOptions>(
-        *synthetic_optimizer, scheduledLr(params.synthetic_schedule, params.synthetic_lr, iteration,
-                                          params.max_iterations));
-    setLearningRate<torch::optim::SGDOptions>(
-        *psi_optimizer,
-        scheduledLr(params.psi_schedule, params.psi_lr, iteration, params.max_iterations));
+    stats.synthetic_lr = scheduledLr(params.synthetic_schedule, params.synthetic_lr, iteration,
+                                     params.max_iterations);
+    stats.psi_lr =
+        scheduledLr(params.psi_schedule, params.psi_lr, iteration, params.max_iterations);
+    setLearningRate<torch::optim::AdamWOptions>(*synthetic_optimizer, stats.synthetic_lr);
+    setLearningRate<torch::optim::SGDOptions>(*psi_optimizer, stats.psi_lr);
     clearGradients(synthetic_tensors);
     clearGradients(psi.parameters());
     const double loss = iterationLoss(iteration);
@@ -445,6 +459,11 @@ DistillResult Distiller::run(const DistillCallbacks& callbacks) {
       progress.iteration = s.iteration;
       progress.max_iterations = s.params.max_iterations;
       progress.loss = loss;
+      progress.task_losses = s.stats.task_losses;
+      progress.frequency_norm_mean = s.stats.frequency_norm_mean;
+      progress.frequency_norm_std = s.stats.frequency_norm_std;
+      progress.synthetic_lr = s.stats.synthetic_lr;
+      progress.psi_lr = s.stats.psi_lr;
       progress.elapsed_seconds = elapsed;
       progress.eta_seconds = elapsed / static_cast<double>(s.iteration - first) *
                              static_cast<double>(s.params.max_iterations - s.iteration);

@@ -182,30 +182,44 @@ TEST(CfLoss, WeightedAverageAndSampledMinibatchesAgreeInExpectation) {
 }
 
 TEST(CfLoss, GradientsMatchFiniteDifferences) {
+  // The characteristic function has a hand-written backward: check it in every input, on the
+  // weighted (real) and the plain (synthetic) side.
   at::Generator g = generator(8);
-  const at::Tensor real = at::randn({10, 3}, g, at::kDouble);
+  const at::Tensor real = at::randn({10, 3}, g, at::kDouble).requires_grad_(true);
   const at::Tensor p = at::rand({10}, g, at::kDouble) + 0.1;
   const at::Tensor synthetic = at::randn({4, 3}, g, at::kDouble).requires_grad_(true);
   const at::Tensor t = at::randn({16, 3}, g, at::kDouble).requires_grad_(true);
   weightedCfLoss(real, p, synthetic, t).backward();
+  const std::vector<at::Tensor> leaves = {real, synthetic, t};
   const double h = 1e-6;
-  for (const at::Tensor& leaf : {synthetic, t}) {
+  for (size_t which = 0; which < leaves.size(); ++which) {
+    const at::Tensor& leaf = leaves[which];
     const at::Tensor flat = leaf.detach().flatten();
     for (int64_t index : {int64_t{0}, int64_t{5}, leaf.numel() - 1}) {
-      at::Tensor plus = flat.clone();
-      at::Tensor minus = flat.clone();
-      plus[index] += h;
-      minus[index] -= h;
-      auto lossAt = [&](const at::Tensor& values) {
-        const at::Tensor v = values.view(leaf.sizes());
-        return leaf.is_same(synthetic)
-                   ? weightedCfLoss(real, p, v, t.detach()).item<double>()
-                   : weightedCfLoss(real, p, synthetic.detach(), v).item<double>();
+      auto lossAt = [&](double delta) {
+        std::vector<at::Tensor> values = {real.detach(), synthetic.detach(), t.detach()};
+        at::Tensor moved = flat.clone();
+        moved[index] += delta;
+        values[which] = moved.view(leaf.sizes());
+        return weightedCfLoss(values[0], p, values[1], values[2]).item<double>();
       };
-      const double numeric = (lossAt(plus) - lossAt(minus)) / (2 * h);
-      EXPECT_NEAR(leaf.grad().flatten()[index].item<double>(), numeric, 1e-6);
+      const double numeric = (lossAt(h) - lossAt(-h)) / (2 * h);
+      EXPECT_NEAR(leaf.grad().flatten()[index].item<double>(), numeric, 1e-6)
+          << "input " << which << " element " << index;
     }
   }
+  // Only the weighted side needs no gradient in the loop: none is made for inputs without one.
+  const at::Tensor constant = at::randn({10, 3}, g, at::kDouble);
+  const at::Tensor t2 = at::randn({16, 3}, g, at::kDouble).requires_grad_(true);
+  const CharacteristicFunction cf = characteristicFunction(constant, t2, normalizeProbabilities(p));
+  (cf.re.sum() + 2.0 * cf.im.sum()).backward();
+  ASSERT_TRUE(t2.grad().defined());
+  // d/dt_k of sum_k (Re_k + 2 Im_k) = sum_i p_i (2 cos - sin)(t_k^T h_i) h_i
+  const at::Tensor w = normalizeProbabilities(p);
+  const at::Tensor projection = constant.matmul(t2.detach().t());
+  const at::Tensor expected =
+      ((2.0 * projection.cos() - projection.sin()) * w.unsqueeze(1)).t().matmul(constant);
+  EXPECT_TRUE(at::allclose(t2.grad(), expected, 1e-12, 1e-12));
 }
 
 TEST(CfLoss, RejectsBadInputs) {

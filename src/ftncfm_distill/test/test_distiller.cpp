@@ -329,6 +329,12 @@ TEST(Distiller, CancelStopsPromptlyAndLeavesAValidCheckpoint) {
   callbacks.progress = [&](const DistillProgress& progress) {
     EXPECT_EQ(progress.iteration, last_iteration.load() + 1);  // monotone, one at a time
     EXPECT_GE(progress.eta_seconds, 0.0);
+    EXPECT_EQ(progress.max_iterations, 1000000);
+    ASSERT_EQ(progress.task_losses.size(), 1u);
+    EXPECT_NEAR(progress.task_losses[0], progress.loss, 1e-7);
+    EXPECT_GT(progress.frequency_norm_mean, 0.0);
+    EXPECT_GT(progress.synthetic_lr, 0.0);
+    EXPECT_GT(progress.psi_lr, 0.0);
     last_iteration = progress.iteration;
   };
   std::chrono::steady_clock::time_point cancelled_at;

@@ -24,7 +24,12 @@ namespace distill {
 struct DistillProgress {
   int64_t iteration = 0;  // iterations done (1 after the first)
   int64_t max_iterations = 0;
-  double loss = 0.0;             // the loss of the iteration just done (mean over tasks)
+  double loss = 0.0;                 // the loss of the iteration just done (mean over tasks)
+  std::vector<double> task_losses;   // per task (in the order of the RealTaskData)
+  double frequency_norm_mean = 0.0;  // psi's output: mean and std of ||t_k|| over the K frequencies
+  double frequency_norm_std = 0.0;
+  double synthetic_lr = 0.0;  // the scheduled rates of the iteration just done
+  double psi_lr = 0.0;
   double eta_seconds = -1.0;     // remaining time to the cap at this process's pace; < 0 = unknown
   double elapsed_seconds = 0.0;  // this process's time in run()
 };
