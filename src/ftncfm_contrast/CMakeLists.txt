@@ -6,6 +6,35 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
-# Stage 2 (instruction parsing, templates, counterexamples, refinement) lands here.
-catkin_package()
+# Stage 2 (instruction parsing, templates, counterexamples, refinement) lands here. The parsing
+# library is ROS-free and Torch-free so any tool or node can use it.
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ftncfm_contrast)
+
+add_library(ftncfm_contrast
+  src/tokenizer.cpp src/lexicon.cpp src/data_dir.cpp src/instruction_parse.cpp src/noun_phrase.cpp
+  src/phrase_chunker.cpp src/instruction_parser.cpp src/parse_json.cpp src/scene_match.cpp)
+target_include_directories(ftncfm_contrast PUBLIC include PRIVATE src)
+target_link_libraries(ftncfm_contrast PUBLIC nlohmann_json::nlohmann_json)
+# The source-tree lexicon, for tests and workspace tools; installed nodes use the share folder.
+set_source_files_properties(src/data_dir.cpp PROPERTIES
+  COMPILE_DEFINITIONS "FTNCFM_CONTRAST_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/data\"")
+
+install(TARGETS ftncfm_contrast
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  set(contrast_test_data "FTNCFM_CONTRAST_TEST_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/test/data\"")
+  foreach(t test_instruction_parser test_lexicon test_scene_match)
+    catkin_add_gtest(${t} test/${t}.cpp)
+    target_link_libraries(${t} ftncfm_contrast gtest_main)
+    target_compile_definitions(${t} PRIVATE ${contrast_test_data})
+  endforeach()
+endif()

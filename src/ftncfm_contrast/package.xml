@@ -9,5 +9,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>nlohmann-json3-dev</build_depend>
+  <!-- parse_json.h includes nlohmann/json.hpp -->
+  <build_export_depend>nlohmann-json3-dev</build_export_depend>
   <test_depend>rosunit</test_depend>
 </package>
