@@ -16,7 +16,8 @@ catkin_package(
 
 add_library(ftncfm_contrast
   src/tokenizer.cpp src/lexicon.cpp src/data_dir.cpp src/instruction_parse.cpp src/noun_phrase.cpp
-  src/phrase_chunker.cpp src/instruction_parser.cpp src/parse_json.cpp src/scene_match.cpp)
+  src/phrase_chunker.cpp src/instruction_parser.cpp src/parse_json.cpp src/scene_match.cpp
+  src/language_counterexample.cpp)
 target_include_directories(ftncfm_contrast PUBLIC include PRIVATE src)
 target_link_libraries(ftncfm_contrast PUBLIC nlohmann_json::nlohmann_json)
 # The source-tree lexicon, for tests and workspace tools; installed nodes use the share folder.
@@ -32,7 +33,7 @@ install(DIRECTORY data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   set(contrast_test_data "FTNCFM_CONTRAST_TEST_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/test/data\"")
-  foreach(t test_instruction_parser test_lexicon test_scene_match)
+  foreach(t test_instruction_parser test_lexicon test_language_counterexample test_scene_match)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_link_libraries(${t} ftncfm_contrast gtest_main)
     target_compile_definitions(${t} PRIVATE ${contrast_test_data})
