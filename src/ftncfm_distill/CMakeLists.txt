@@ -32,6 +32,7 @@ add_library(ftncfm_distill
   src/real_task_data.cpp
   src/synthetic_set.cpp
   src/nearest_real.cpp
+  src/row_adamw.cpp
   src/distiller.cpp)
 target_include_directories(ftncfm_distill PUBLIC include)
 target_link_libraries(ftncfm_distill PUBLIC ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
@@ -60,6 +61,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_cf_loss ftncfm_distill gtest_main)
   catkin_add_gtest(test_sampling_network test/test_sampling_network.cpp)
   target_link_libraries(test_sampling_network ftncfm_distill gtest_main)
+  catkin_add_gtest(test_row_adamw test/test_row_adamw.cpp)
+  target_link_libraries(test_row_adamw ftncfm_distill gtest_main)
   catkin_add_gtest(test_distiller test/test_distiller.cpp)
   target_link_libraries(test_distiller ftncfm_distill gtest_main)
   catkin_add_gtest(test_python_reference test/test_python_reference.cpp)

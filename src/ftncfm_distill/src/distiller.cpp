@@ -2,7 +2,6 @@
 
 #include <ATen/ATen.h>
 #include <ATen/CPUGeneratorImpl.h>
-#include <torch/optim/adamw.h>
 #include <torch/optim/sgd.h>
 #include <torch/serialize/input-archive.h>
 #include <torch/serialize/output-archive.h>
@@ -18,6 +17,7 @@
 #include "ftncfm_distill/lr_schedule.h"
 #include "ftncfm_distill/nearest_real.h"
 #include "ftncfm_distill/plateau_tracker.h"
+#include "ftncfm_distill/row_adamw.h"
 #include "ftncfm_distill/seed_stream.h"
 #include "ftncfm_distill/task_budgets.h"
 
@@ -108,13 +108,19 @@ struct Distiller::Impl {
   PlateauTracker plateau;
   std::vector<int64_t> budgets;
   std::vector<SyntheticTask> synthetic;
-  std::vector<at::Tensor> synthetic_tensors;  // every learnable tensor, in a fixed order
+  // Descent: one row-wise AdamW per synthetic tensor, (images, states, actions) per task.
+  std::vector<RowAdamW> synthetic_optimizers;
   std::vector<at::Tensor> probabilities;      // per task, renormalized, on device
   std::vector<at::Tensor> probabilities_cpu;  // the same on the CPU (draws)
   std::vector<at::Tensor> real_features;      // per task, normalized [N, D] on device
   std::string fingerprint;
-  std::unique_ptr<torch::optim::AdamW> synthetic_optimizer;
   std::unique_ptr<torch::optim::SGD> psi_optimizer;
+  // The minibatch rows of each task and their gradients, between backward and step.
+  struct MinibatchGradients {
+    at::Tensor rows;  // CPU int64
+    at::Tensor images, states, actions;
+  };
+  std::vector<MinibatchGradients> batches;
   int64_t iteration = 0;
   double last_loss = 0.0;
   // Of the last iteration, for progress (not part of the checkpointed state).
@@ -178,6 +184,7 @@ struct Distiller::Impl {
     const double tasks = static_cast<double>(real.size());
     double total = 0.0;
     stats.task_losses.assign(real.size(), 0.0);
+    batches.assign(real.size(), MinibatchGradients());
     for (size_t k = 0; k < real.size(); ++k) {
       CharacteristicFunction real_cf;
       if (params.real_side == RealSide::kWeighted) {
@@ -187,18 +194,18 @@ struct Distiller::Impl {
             sampleByProbability(probabilities_cpu[k], params.real_batch, generator).to(device);
         real_cf = characteristicFunction(real_features[k].index_select(0, rows), t);
       }
+      // The minibatch is copied out as fresh leaves, so the backward makes gradients of the
+      // minibatch's size only (the row-wise AdamW then steps those rows).
       const SyntheticTask& task = synthetic[k];
-      at::Tensor images = task.images;
-      at::Tensor states = task.states;
-      at::Tensor actions = task.actions;
-      if (task.size() > params.synthetic_batch) {
-        const at::Tensor rows = at::randperm(task.size(), generator, at::TensorOptions(at::kLong))
-                                    .narrow(0, 0, params.synthetic_batch)
-                                    .to(device);
-        images = images.index_select(0, rows);
-        states = states.index_select(0, rows);
-        actions = actions.index_select(0, rows);
-      }
+      const at::Tensor rows =
+          task.size() > params.synthetic_batch
+              ? at::randperm(task.size(), generator, at::TensorOptions(at::kLong))
+                    .narrow(0, 0, params.synthetic_batch)
+              : at::arange(task.size(), at::TensorOptions(at::kLong));
+      const at::Tensor device_rows = rows.to(device);
+      const at::Tensor images = task.images.index_select(0, device_rows).requires_grad_(true);
+      const at::Tensor states = task.states.index_select(0, device_rows).requires_grad_(true);
+      const at::Tensor actions = task.actions.index_select(0, device_rows).requires_grad_(true);
       const at::Tensor synthetic_features =
           normalizeFeatures(network.features(images, states, actions, task.task_index));
       const at::Tensor task_loss =
@@ -207,6 +214,7 @@ struct Distiller::Impl {
       loss.backward();
       total += loss.item<double>();
       stats.task_losses[k] = task_loss.item<double>();
+      batches[k] = {rows, images.grad(), states.grad(), actions.grad()};
     }
     frequencies.backward(-t.grad());
     const at::Tensor norms = t.detach().norm(2, {1});
@@ -221,19 +229,30 @@ struct Distiller::Impl {
                                      params.max_iterations);
     stats.psi_lr =
         scheduledLr(params.psi_schedule, params.psi_lr, iteration, params.max_iterations);
-    setLearningRate<torch::optim::AdamWOptions>(*synthetic_optimizer, stats.synthetic_lr);
     setLearningRate<torch::optim::SGDOptions>(*psi_optimizer, stats.psi_lr);
-    clearGradients(synthetic_tensors);
     clearGradients(psi.parameters());
     const double loss = iterationLoss(iteration);
-    synthetic_optimizer->step();
-    psi_optimizer->step();
-    clearGradients(synthetic_tensors);
-    clearGradients(psi.parameters());
-    {
-      at::NoGradGuard no_grad;
-      for (SyntheticTask& task : synthetic) task.images.clamp_(0.0, 1.0);
+    RowAdamWOptions options;
+    options.lr = stats.synthetic_lr;
+    options.beta1 = params.synthetic_beta1;
+    options.beta2 = params.synthetic_beta2;
+    options.weight_decay = params.synthetic_weight_decay;
+    for (size_t k = 0; k < synthetic.size(); ++k) {
+      const MinibatchGradients& batch = batches[k];
+      const at::Tensor* grads[3] = {&batch.images, &batch.states, &batch.actions};
+      for (size_t part = 0; part < 3; ++part) {
+        if (!grads[part]->defined()) continue;  // an input the network ignores
+        RowAdamWOptions part_options = options;
+        if (part == 0) {  // pixels stay in [0, 1]
+          part_options.clamp_min = 0.0;
+          part_options.clamp_max = 1.0;
+        }
+        synthetic_optimizers[3 * k + part].step(batch.rows, *grads[part], part_options);
+      }
     }
+    batches.clear();
+    psi_optimizer->step();
+    clearGradients(psi.parameters());
     ++iteration;
     last_loss = loss;
     if (plateau.update(loss)) plateaued = true;
@@ -247,6 +266,14 @@ struct Distiller::Impl {
       named.emplace_back(prefix + "images", synthetic[k].images);
       named.emplace_back(prefix + "states", synthetic[k].states);
       named.emplace_back(prefix + "actions", synthetic[k].actions);
+      const char* parts[3] = {"images", "states", "actions"};
+      for (size_t part = 0; part < 3; ++part) {
+        const RowAdamW& optimizer = synthetic_optimizers[3 * k + part];
+        const std::string name = prefix + parts[part] + "/";
+        named.emplace_back(name + "exp_avg", optimizer.expAvg());
+        named.emplace_back(name + "exp_avg_sq", optimizer.expAvgSq());
+        named.emplace_back(name + "steps", optimizer.steps());
+      }
     }
     for (const auto& [name, tensor] : psi.namedState()) named.emplace_back("psi/" + name, tensor);
     return named;
@@ -274,9 +301,6 @@ struct Distiller::Impl {
     torch::serialize::OutputArchive tensors;
     for (const auto& [name, tensor] : namedTensors()) tensors.write(name, tensor.detach().cpu());
     checkpoint.blobs["tensors"] = archiveBytes(tensors);
-    torch::serialize::OutputArchive synthetic_state;
-    synthetic_optimizer->save(synthetic_state);
-    checkpoint.blobs["synthetic_optimizer"] = archiveBytes(synthetic_state);
     torch::serialize::OutputArchive psi_state;
     psi_optimizer->save(psi_state);
     checkpoint.blobs["psi_optimizer"] = archiveBytes(psi_state);
@@ -295,7 +319,7 @@ struct Distiller::Impl {
       throw std::runtime_error("distill checkpoint '" + path +
                                "' was written for other real data (ids, p or shapes differ)");
     }
-    for (const char* blob : {"tensors", "synthetic_optimizer", "psi_optimizer"}) {
+    for (const char* blob : {"tensors", "psi_optimizer"}) {
       if (checkpoint.blobs.count(blob) == 0) {
         throw std::runtime_error("distill checkpoint '" + path + "' lacks '" + blob + "'");
       }
@@ -320,9 +344,6 @@ struct Distiller::Impl {
       }
       psi.loadState(psi_state);
     }
-    torch::serialize::InputArchive synthetic_state;
-    loadArchive(synthetic_state, checkpoint.blobs.at("synthetic_optimizer"));
-    synthetic_optimizer->load(synthetic_state);
     torch::serialize::InputArchive psi_state;
     loadArchive(psi_state, checkpoint.blobs.at("psi_optimizer"));
     psi_optimizer->load(psi_state);
@@ -393,15 +414,11 @@ Distiller::Distiller(FeatureNetwork& network, std::vector<RealTaskData> tasks,
     s.synthetic.push_back(initializeSyntheticTask(
         task, s.budgets[k], s.params.init, s.params.init_noise_std,
         deriveSeed(s.params.seed, SeedStream::kInit, static_cast<uint64_t>(k)), s.params.device));
-    s.synthetic_tensors.push_back(s.synthetic.back().images);
-    s.synthetic_tensors.push_back(s.synthetic.back().states);
-    s.synthetic_tensors.push_back(s.synthetic.back().actions);
+    s.synthetic_optimizers.emplace_back(s.synthetic.back().images);
+    s.synthetic_optimizers.emplace_back(s.synthetic.back().states);
+    s.synthetic_optimizers.emplace_back(s.synthetic.back().actions);
   }
   s.fingerprint = dataFingerprint(s.real);
-  s.synthetic_optimizer = std::make_unique<torch::optim::AdamW>(
-      s.synthetic_tensors, torch::optim::AdamWOptions(s.params.synthetic_lr)
-                               .betas({s.params.synthetic_beta1, s.params.synthetic_beta2})
-                               .weight_decay(s.params.synthetic_weight_decay));
   s.psi_optimizer = std::make_unique<torch::optim::SGD>(
       s.psi.parameters(), torch::optim::SGDOptions(s.params.psi_lr)
                               .momentum(s.params.psi_momentum)

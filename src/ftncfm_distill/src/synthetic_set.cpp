@@ -52,7 +52,7 @@ SyntheticTask initializeSyntheticTask(const RealTaskData& real, int64_t budget, 
   }
   const at::Device target(device);
   for (at::Tensor* tensor : {&task.images, &task.states, &task.actions}) {
-    *tensor = tensor->to(target).contiguous().clone().requires_grad_(true);
+    *tensor = tensor->to(target).contiguous().clone();
   }
   return task;
 }

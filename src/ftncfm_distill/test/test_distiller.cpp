@@ -103,7 +103,7 @@ TEST(Distiller, BudgetsAndInitFromRealSamplesDrawnByP) {
     EXPECT_EQ(task.task_index, tasks[k].task_index);
     EXPECT_EQ(task.instruction, tasks[k].instruction);
     EXPECT_EQ(task.size(), distiller.budgets()[k]);
-    EXPECT_TRUE(task.images.requires_grad());
+    EXPECT_TRUE(task.images.is_contiguous());
     EXPECT_EQ(task.images.scalar_type(), at::kFloat);
     ASSERT_EQ(static_cast<int64_t>(task.init_rows.size()), task.size());
     std::set<int64_t> distinct(task.init_rows.begin(), task.init_rows.end());
@@ -169,7 +169,7 @@ TEST(Distiller, PixelsStayInRangeAndTheNetworkStaysFrozen) {
   EXPECT_FALSE(result.tasks[0].synthetic.images.requires_grad());
 }
 
-TEST(Distiller, EachIterationSeesOnlyASyntheticMinibatchPerTask) {
+TEST(Distiller, EachIterationSeesAndStepsOnlyASyntheticMinibatchPerTask) {
   ToyFeatures network(48, 4, 3, 2);
   DistillParams params = smallParams();
   params.ratio = 0.5;  // budgets 40 and 10
@@ -177,10 +177,19 @@ TEST(Distiller, EachIterationSeesOnlyASyntheticMinibatchPerTask) {
   Distiller distiller(network, {randomTask(0, 80, 5), randomTask(1, 20, 6)}, params);
   distiller.realFeatures(0);  // the real features are computed once, here
   const int64_t before = network.rows_seen;
-  distiller.step();
-  EXPECT_EQ(network.rows_seen - before, 8);
-  distiller.step();
-  EXPECT_EQ(network.rows_seen - before, 16);
+  for (int step = 1; step <= 3; ++step) {
+    std::vector<at::Tensor> states_before;
+    for (const SyntheticTask& task : distiller.synthetic()) {
+      states_before.push_back(task.states.clone());
+    }
+    distiller.step();
+    EXPECT_EQ(network.rows_seen - before, 8 * step);
+    for (size_t k = 0; k < 2; ++k) {
+      // Exactly the minibatch's rows moved (row-wise AdamW: no drift of the others).
+      const at::Tensor moved = (distiller.synthetic()[k].states != states_before[k]).any(1).sum();
+      EXPECT_EQ(moved.item<int64_t>(), 4) << "task " << k << " step " << step;
+    }
+  }
 }
 
 // Real features from two clusters; p puts ~all mass on one; the synthetic set starts from

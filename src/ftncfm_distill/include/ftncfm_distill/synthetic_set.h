@@ -1,5 +1,6 @@
 // The learnable synthetic samples of one task (the implicit generator of SPEC Stage 3): images,
-// states and actions as leaf tensors that the descent step optimizes directly.
+// states and actions as tensors that the descent step optimizes directly (a minibatch of rows at
+// a time, see RowAdamW).
 #pragma once
 
 #include <ATen/core/Tensor.h>
@@ -27,7 +28,7 @@ struct SyntheticTask {
   int64_t size() const { return images.defined() ? images.size(0) : 0; }
 };
 
-// budget samples for one task, as float32 leaf tensors with requires_grad on device:
+// budget samples for one task, as contiguous float32 tensors on device:
 // - kRealByP: copies of real rows drawn by p without replacement (with replacement only when the
 //   budget exceeds the number of samples with p > 0), so the set starts where p puts its mass;
 // - kGaussian: images N(0.5, noise_std) clamped to [0, 1], states and actions N(mean, std) per

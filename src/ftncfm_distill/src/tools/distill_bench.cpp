@@ -234,15 +234,17 @@ int benchMain(const Options& o, const char* argv0) {
   std::vector<double> loss;
   std::vector<double> loss_psi;
   {
+    // The real side as configured: all N weighted by p, or a p-sampled minibatch.
+    auto lossAt = [&](const at::Tensor& frequencies) {
+      if (params.real_side == ftncfm::distill::RealSide::kWeighted) {
+        return ftncfm::distill::weightedCfLoss(real, p, synthetic, frequencies);
+      }
+      return ftncfm::distill::sampledCfLoss(real, p, synthetic, frequencies, o.real_batch, g);
+    };
     at::NoGradGuard no_grad;
-    loss =
-        timeRuns([&] { ftncfm::distill::weightedCfLoss(real, p, synthetic, t); }, o.runs, o.warmup);
-    loss_psi = timeRuns(
-        [&] {
-          ftncfm::distill::weightedCfLoss(real, p, synthetic,
-                                          distiller.psi().frequencies(o.frequencies, 1.0, g));
-        },
-        o.runs, o.warmup);
+    loss = timeRuns([&] { lossAt(t); }, o.runs, o.warmup);
+    loss_psi = timeRuns([&] { lossAt(distiller.psi().frequencies(o.frequencies, 1.0, g)); }, o.runs,
+                        o.warmup);
   }
   const double rss = peakRssMb(RUSAGE_SELF);
 
@@ -271,9 +273,9 @@ int benchMain(const Options& o, const char* argv0) {
        "features h = states (no encoder): the loss and the loop alone. iteration: psi forward on "
        "K Gaussian noise vectors, the CF loss of every task (real side over all N samples "
        "weighted by p, or a p-sampled minibatch), backward, one AdamW step on the synthetic set "
-       "and one SGD ascent step on psi. loss: forward only, on task 0 (loss_psi includes the psi "
-       "forward). Medians of `runs` after `warmup`. ratio = python_iteration_seconds / "
-       "iteration_seconds (> 1: C++ faster)."},
+       "and one SGD ascent step on psi. loss: forward only, on task 0, real side as in the "
+       "iteration (loss_psi includes the psi forward). Medians of `runs` after `warmup`. "
+       "ratio = python_iteration_seconds / iteration_seconds (> 1: C++ faster)."},
   };
   if (!o.no_python) {
     const std::string script = referenceScript(o, argv0);

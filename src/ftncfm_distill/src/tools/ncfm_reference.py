@@ -9,7 +9,8 @@ Written from the formulas, independently of the C++ library, so the two can be c
   * the sampling network psi: 3 x (Linear(D, D), LayerNorm or BatchNorm), LeakyReLU(0.2) after the
     first two, Tanh at the end; Gaussian noise in, frequencies out;
   * the minmax loop on features that are the states themselves (h = s, the C++ StateFeatures):
-    per iteration one AdamW descent step on the synthetic states and one SGD-with-momentum ascent
+    per iteration one AdamW descent step on the synthetic minibatch's rows (each synthetic sample
+    its own AdamW parameter, stepped when it is in the minibatch) and one SGD-with-momentum ascent
     step on psi, each with its own schedule; the random draws come from generators seeded by
     splitmix64(seed, stream, index), the same derivation as the C++ seed_stream.
 
@@ -176,6 +177,41 @@ def scheduled_lr(schedule, base, iteration, max_iterations):
     raise ValueError("unknown schedule " + kind)
 
 
+class RowAdamW:
+    """AdamW per row (synthetic sample), stepped only when the row is in the minibatch; with every
+    row in every minibatch it is torch.optim.AdamW."""
+
+    def __init__(self, param):
+        self.param = param
+        self.exp_avg = torch.zeros_like(param)
+        self.exp_avg_sq = torch.zeros_like(param)
+        self.steps = [0] * param.shape[0]
+
+    @torch.no_grad()
+    def step(self, rows, grad, lr, beta1, beta2, weight_decay, eps=1e-8):
+        step_size, bias2_sqrt = [], []
+        for r in rows.tolist():
+            self.steps[r] += 1
+            s = self.steps[r]
+            step_size.append(-lr / (1 - beta1 ** s))
+            bias2_sqrt.append(math.sqrt(1 - beta2 ** s))
+        shape = [len(step_size)] + [1] * (self.param.dim() - 1)
+
+        def as_rows(values):
+            return torch.tensor(values, dtype=torch.float64).to(self.param.dtype).view(shape)
+
+        p, m, v = self.param[rows], self.exp_avg[rows], self.exp_avg_sq[rows]
+        if weight_decay != 0:
+            p.mul_(1 - lr * weight_decay)
+        m.mul_(beta1).add_(grad, alpha=1 - beta1)
+        v.mul_(beta2).addcmul_(grad, grad, value=1 - beta2)
+        denom = (v.sqrt() / as_rows(bias2_sqrt)).add_(eps)
+        p.addcdiv_(m * as_rows(step_size), denom)
+        self.param[rows] = p
+        self.exp_avg[rows] = m
+        self.exp_avg_sq[rows] = v
+
+
 class StateFeatureLoop:
     """The minmax loop with h = states (what the C++ Distiller does with StateFeatures)."""
 
@@ -194,14 +230,11 @@ class StateFeatureLoop:
             rows = torch.multinomial(p.double(), budget, replacement=budget > positive,
                                      generator=g)
             values = states[rows].float()
-            self.synthetic.append(values.clone().contiguous().requires_grad_(True))
+            self.synthetic.append(values.clone().contiguous())
         self.psi = SampleNet(dim, params["psi"]["norm"],
                              derive_seed(params["seed"], STREAM_PSI_INIT, 0))
         self.psi.train()
-        self.synthetic_optimizer = torch.optim.AdamW(
-            self.synthetic, lr=params["synthetic_lr"],
-            betas=(params["synthetic_beta1"], params["synthetic_beta2"]),
-            weight_decay=params["synthetic_weight_decay"])
+        self.synthetic_optimizers = [RowAdamW(s) for s in self.synthetic]
         self.psi_optimizer = torch.optim.SGD(
             self.psi.parameters(), lr=params["psi_lr"], momentum=params["psi_momentum"],
             weight_decay=params["psi_weight_decay"])
@@ -209,9 +242,8 @@ class StateFeatureLoop:
 
     def step(self):
         params = self.params
-        for group in self.synthetic_optimizer.param_groups:
-            group["lr"] = scheduled_lr(params["synthetic_schedule"], params["synthetic_lr"],
-                                       self.iteration, params["max_iterations"])
+        synthetic_lr = scheduled_lr(params["synthetic_schedule"], params["synthetic_lr"],
+                                    self.iteration, params["max_iterations"])
         for group in self.psi_optimizer.param_groups:
             group["lr"] = scheduled_lr(params["psi_schedule"], params["psi_lr"],
                                        self.iteration, params["max_iterations"])
@@ -222,24 +254,29 @@ class StateFeatureLoop:
                                            params["psi"]["frequency_scale"], g)
         t = frequencies.detach().requires_grad_(True)
         total = 0.0
+        batches = []
         for k in range(len(self.real)):
             if params["real_side"] == "weighted":
                 real_cf = characteristic_function(self.real[k], t, self.p[k].float())
             else:
                 rows = sample_by_probability(self.p[k], params["real_batch"], g)
                 real_cf = characteristic_function(self.real[k][rows], t)
-            synthetic = self.synthetic[k]
-            if synthetic.shape[0] > params["synthetic_batch"]:
-                rows = torch.randperm(synthetic.shape[0], generator=g)[:params["synthetic_batch"]]
-                synthetic = synthetic[rows]
+            count = self.synthetic[k].shape[0]
+            if count > params["synthetic_batch"]:
+                rows = torch.randperm(count, generator=g)[:params["synthetic_batch"]]
+            else:
+                rows = torch.arange(count)
+            synthetic = self.synthetic[k][rows].requires_grad_(True)
             loss = cf_loss(real_cf, characteristic_function(normalize(synthetic), t),
                            **loss_params) / len(self.real)
             loss.backward()
             total += loss.item()
+            batches.append((rows, synthetic.grad))
         frequencies.backward(-t.grad)
-        self.synthetic_optimizer.step()
+        for optimizer, (rows, grad) in zip(self.synthetic_optimizers, batches):
+            optimizer.step(rows, grad, synthetic_lr, params["synthetic_beta1"],
+                           params["synthetic_beta2"], params["synthetic_weight_decay"])
         self.psi_optimizer.step()
-        self.synthetic_optimizer.zero_grad(set_to_none=True)
         self.psi_optimizer.zero_grad(set_to_none=True)
         self.iteration += 1
         return total
@@ -334,13 +371,17 @@ def command_bench(args):
 
     synthetic = loop.synthetic[0].detach()
     t = torch.randn(args.frequencies, args.dim, generator=g)
+
+    def loss_at(frequencies):  # the real side as in the iteration
+        if args.real_side == "weighted":
+            return weighted_loss(real, p, synthetic, frequencies)
+        return sampled_loss(real, p, synthetic, frequencies, args.real_batch, g)
+
     with torch.no_grad():
-        loss = median_seconds(lambda: weighted_loss(real, p, synthetic, t), args.runs,
-                              args.warmup)
+        loss = median_seconds(lambda: loss_at(t), args.runs, args.warmup)
         loss_psi = median_seconds(
-            lambda: weighted_loss(real, p, synthetic,
-                                  loop.psi.frequencies(args.frequencies, 1.0, g)),
-            args.runs, args.warmup)
+            lambda: loss_at(loop.psi.frequencies(args.frequencies, 1.0, g)), args.runs,
+            args.warmup)
     return {
         "iteration_seconds": iteration,
         "loss_seconds": loss,
