@@ -63,7 +63,7 @@ struct DistillParams {
   uint64_t seed = 42;  // every random choice (init, psi init, noise, minibatches) derives from it
 
   // Stopping: the iteration cap, and a plateau rule over window means of the loss.
-  int64_t max_iterations = 2000;
+  int64_t max_iterations = 1000;
   int64_t plateau_window = 100;           // iterations per window; 0 disables the plateau rule
   int64_t plateau_patience = 3;           // stop after this many windows without improvement
   double plateau_min_improvement = 0.01;  // relative improvement of a window mean over the best

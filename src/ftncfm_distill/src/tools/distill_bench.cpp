@@ -18,8 +18,10 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -41,7 +43,9 @@ features h = states of width --dim (no encoder), then runs the Python reference 
 and threads and reports both.
 
   --real N           real samples per task (default 5000)
-  --synthetic M      synthetic samples per task, all in each iteration's minibatch (default 32)
+  --synthetic M      synthetic minibatch per task and iteration (default 32)
+  --ratio R          synthetic set size / real (default M / N: the whole set is the minibatch);
+                     a larger set at the same M must not cost more per iteration
   --dim D            feature width (default 128)
   --frequencies K    frequencies per iteration (default 1024)
   --tasks T          tasks (default 1); the loss alone is timed on the first
@@ -62,6 +66,7 @@ and threads and reports both.
 struct Options {
   int64_t real = 5000;
   int64_t synthetic = 32;
+  double ratio = 0.0;  // 0: synthetic / real
   int64_t dim = 128;
   int64_t frequencies = 1024;
   int64_t tasks = 1;
@@ -102,6 +107,12 @@ Options parse(int argc, char** argv, bool& help) {
       o.real = integer();
     } else if (arg == "--synthetic") {
       o.synthetic = integer();
+    } else if (arg == "--ratio") {
+      const std::string text = value();
+      o.ratio = std::stod(text);
+      if (!(o.ratio > 0.0 && o.ratio <= 1.0)) {
+        throw std::invalid_argument("--ratio must be in (0, 1], got " + text);
+      }
     } else if (arg == "--dim") {
       o.dim = integer();
     } else if (arg == "--frequencies") {
@@ -139,6 +150,7 @@ Options parse(int argc, char** argv, bool& help) {
     }
   }
   if (o.synthetic > o.real) throw std::invalid_argument("--synthetic must not exceed --real");
+  if (o.ratio == 0.0) o.ratio = static_cast<double>(o.synthetic) / static_cast<double>(o.real);
   return o;
 }
 
@@ -176,17 +188,24 @@ std::string referenceScript(const Options& o, const char* argv0) {
   return beside.string();
 }
 
+// A double as text that parses back to the same value.
+std::string exact(double value) {
+  std::ostringstream text;
+  text << std::setprecision(17) << value;
+  return text.str();
+}
+
 nlohmann::json runPython(const Options& o, const std::string& script) {
   const auto output = std::filesystem::temp_directory_path() /
                       ("distill_bench_python_" + std::to_string(::getpid()) + ".json");
   const std::string command =
       o.python + " " + script + " bench --real " + std::to_string(o.real) + " --synthetic " +
-      std::to_string(o.synthetic) + " --dim " + std::to_string(o.dim) + " --frequencies " +
-      std::to_string(o.frequencies) + " --tasks " + std::to_string(o.tasks) + " --threads " +
-      std::to_string(o.threads) + " --runs " + std::to_string(o.runs) + " --warmup " +
-      std::to_string(o.warmup) + " --real-side " + o.real_side + " --real-batch " +
-      std::to_string(o.real_batch) + " --psi-norm " + o.psi_norm + " --seed " +
-      std::to_string(o.seed) + " --output " + output.string();
+      std::to_string(o.synthetic) + " --ratio " + exact(o.ratio) + " --dim " +
+      std::to_string(o.dim) + " --frequencies " + std::to_string(o.frequencies) + " --tasks " +
+      std::to_string(o.tasks) + " --threads " + std::to_string(o.threads) + " --runs " +
+      std::to_string(o.runs) + " --warmup " + std::to_string(o.warmup) + " --real-side " +
+      o.real_side + " --real-batch " + std::to_string(o.real_batch) + " --psi-norm " + o.psi_norm +
+      " --seed " + std::to_string(o.seed) + " --output " + output.string();
   if (std::system(command.c_str()) != 0) {
     throw std::runtime_error("the Python reference failed: " + command);
   }
@@ -215,7 +234,7 @@ int benchMain(const Options& o, const char* argv0) {
   const at::Tensor p = tasks[0].probabilities;
 
   DistillParams params;
-  params.ratio = static_cast<double>(o.synthetic) / static_cast<double>(o.real);
+  params.ratio = o.ratio;
   params.seed = o.seed;
   params.max_iterations = 1000000;
   params.plateau_window = 0;
@@ -260,6 +279,7 @@ int benchMain(const Options& o, const char* argv0) {
         {"frequencies", o.frequencies},
         {"tasks", o.tasks}}},
       {"data_ratio", params.ratio},
+      {"synthetic_set", distiller.budgets()[0]},
       {"threads", o.threads},
       {"real_side", o.real_side},
       {"real_batch", o.real_batch},
@@ -272,7 +292,8 @@ int benchMain(const Options& o, const char* argv0) {
       {"notes",
        "features h = states (no encoder): the loss and the loop alone. iteration: psi forward on "
        "K Gaussian noise vectors, the CF loss of every task (real side over all N samples "
-       "weighted by p, or a p-sampled minibatch), backward, one AdamW step on the synthetic set "
+       "weighted by p, or a p-sampled minibatch), backward, one row-wise AdamW step on the "
+       "synthetic minibatch "
        "and one SGD ascent step on psi. loss: forward only, on task 0, real side as in the "
        "iteration (loss_psi includes the psi forward). Medians of `runs` after `warmup`. "
        "ratio = python_iteration_seconds / iteration_seconds (> 1: C++ faster)."},

@@ -353,7 +353,7 @@ def command_bench(args):
         ps.append(torch.rand(args.real, generator=g, dtype=torch.float64) + 0.05)
     real, p = reals[0], ps[0]
     params = {
-        "ratio": args.synthetic / args.real, "seed": args.seed, "max_iterations": 1000000,
+        "ratio": args.ratio if args.ratio > 0 else args.synthetic / args.real, "seed": args.seed, "max_iterations": 1000000,
         "synthetic_batch": args.synthetic, "real_side": args.real_side,
         "real_batch": args.real_batch, "init": "real_by_p",
         "loss": {"alpha": 0.5, "beta": 0.5, "phase_clamp": 1e-12},
@@ -405,6 +405,7 @@ def main(argv):
     bench = sub.add_parser("bench")
     bench.add_argument("--real", type=int, default=5000)
     bench.add_argument("--synthetic", type=int, default=32)
+    bench.add_argument("--ratio", type=float, default=0.0)
     bench.add_argument("--dim", type=int, default=128)
     bench.add_argument("--frequencies", type=int, default=1024)
     bench.add_argument("--tasks", type=int, default=1)
