@@ -16,7 +16,7 @@ CATKIN_ARGS = --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(CURDIR)/$(DEVEL_DIR) 
   -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES='$(PACKAGES)' -j$(JOBS)
 
-.PHONY: setup build demo test bench baseline lint format clean
+.PHONY: setup build demo test check-install bench baseline lint format clean
 setup:
 	@bash scripts/setup.sh
 
@@ -28,6 +28,10 @@ demo: build
 
 test: build
 	@bash scripts/with-ros.sh bash scripts/run-tests.sh $(BUILD_DIR) $(CATKIN_ARGS)
+
+# catkin_make install into install/, then a package outside the workspace built against it alone.
+check-install: build
+	@bash scripts/with-ros.sh bash scripts/check-install.sh $(BUILD_DIR) $(CATKIN_ARGS)
 
 bench: build
 	@bash scripts/with-ros.sh bash scripts/bench.sh
@@ -43,4 +47,4 @@ format:
 	@find src -name '*.cpp' -o -name '*.h' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR) $(DEVEL_DIR)
+	rm -rf $(BUILD_DIR) $(DEVEL_DIR) install

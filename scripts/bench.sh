@@ -17,12 +17,12 @@ for bench in $BENCHES; do
       "$bin/ftncfm_sim/sim_bench" ;;
     train)
       log "train_bench -> $results/train_bench.json (+ ingest_bench.json train_samples_per_second)"
-      "$bin/ftncfm_core/train_bench" --threads 2 --runs 5 --steps 10 --batch 256 \
+      "$bin/ftncfm_models/train_bench" --threads 2 --runs 5 --steps 10 --batch 256 \
         --out "$results/train_bench.json"
       /usr/bin/python3 "$root/scripts/merge_train_bench.py" ;;
     ingest)
       log "ingest_bench -> $results/ingest_bench.json"
-      "$bin/ftncfm_influence/ingest_bench" --sizes 0.25,1,2 --dir "${BENCH_DIR:-/tmp/ftncfm_bench}" \
+      "$bin/ftncfm_ingest/ingest_bench" --sizes 0.25,1,2 --dir "${BENCH_DIR:-/tmp/ftncfm_bench}" \
         --out "$results/ingest_bench.json"
       /usr/bin/python3 "$root/scripts/merge_train_bench.py" ;;
     influence)

@@ -23,15 +23,15 @@ rosbag info "$first_bag"
 
 cache="$data/demo.ftds"
 newest_bag=$(ls -t "$data"/demo/*.bag | head -n 1)
-if [ -f "$cache" ] && [ "$cache" -nt "$newest_bag" ]; then
+if bash scripts/dataset_cache_current.sh "$cache" && [ "$cache" -nt "$newest_bag" ]; then
   echo "[demo] 2/4 ingest: $cache is up to date"
 else
   echo "[demo] 2/4 ingest the bags into the data set cache $cache"
-  "$bin/ftncfm_influence/ftncfm_ingest" -o "$cache" "$data"/demo/*.bag
+  "$bin/ftncfm_ingest/ftncfm_ingest" -o "$cache" "$data"/demo/*.bag
 fi
 
 echo "[demo] 3/4 train a policy for $steps steps on the demo set (a short budget: a demo, not the baseline)"
-"$bin/ftncfm_core/ftncfm_train" --data "$cache" --out "$out/policy.ckpt" --result "$out/train.json" \
+"$bin/ftncfm_models/ftncfm_train" --data "$cache" --out "$out/policy.ckpt" --result "$out/train.json" \
   --threads 2 --seed 42 --lr 5e-4 --batch 64 --budget-steps "$steps" --log-every 50
 
 echo "[demo] 4/4 closed-loop evaluation ($episodes evaluation seeds per task, disjoint from demo seeds)"

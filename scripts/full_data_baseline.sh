@@ -39,15 +39,15 @@ log "1/6 benchmark demonstrations (cached in $data/benchmark)"
 
 cache="$data/benchmark.ftds"
 cache_fresh=0
-if [ -f "$cache" ]; then
+if bash "$root/scripts/dataset_cache_current.sh" "$cache"; then
   cache_fresh=1
   for bag in "$data"/benchmark/*.bag; do [ "$bag" -nt "$cache" ] && cache_fresh=0 && break; done
 fi
 if [ "$cache_fresh" = 1 ]; then
-  log "2/6 ingest: $cache is newer than the bags, kept"
+  log "2/6 ingest: $cache is newer than the bags and of the current format, kept"
 else
   log "2/6 ingest -> $cache"
-  "$bin/ftncfm_influence/ftncfm_ingest" -o "$cache" "$data"/benchmark/*.bag
+  "$bin/ftncfm_ingest/ftncfm_ingest" -o "$cache" "$data"/benchmark/*.bag
 fi
 
 train_args=(--data "$cache" --threads "$THREADS" --lr "$LR" --batch "$BATCH"
@@ -65,7 +65,7 @@ train() {
   fi
   local resume=()
   [ -f "$dir/state.ckpt" ] && resume=(--resume "$dir/state.ckpt") && log "  resuming $dir"
-  "$bin/ftncfm_core/ftncfm_train" "${train_args[@]}" --seed "$seed" --out "$dir/policy.ckpt" \
+  "$bin/ftncfm_models/ftncfm_train" "${train_args[@]}" --seed "$seed" --out "$dir/policy.ckpt" \
     --state "$dir/state.ckpt" --result "$dir/result.json" "${resume[@]}" "$@" \
     >>"$dir/train.log" 2>&1
   tail -n 1 "$dir/train.log"

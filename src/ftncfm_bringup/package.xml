@@ -8,6 +8,8 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>ftncfm_sim</exec_depend>
+  <exec_depend>ftncfm_models</exec_depend>
+  <exec_depend>ftncfm_influence</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>

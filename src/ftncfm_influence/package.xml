@@ -2,7 +2,8 @@
 <package format="3">
   <name>ftncfm_influence</name>
   <version>0.1.0</version>
-  <description>FT-NCFM stage 0 and 1: bag ingest into the data set cache, and base influence (LiSSA).</description>
+  <description>FT-NCFM stage 1, base influence: LiSSA (lissa/), the scoring job on the guide policy,
+    and the influence coordinator and workers.</description>
   <maintainer email="dev@ftncfm.invalid">ftncfm developers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -10,12 +11,14 @@
   <depend>ftncfm_core</depend>
   <depend>ftncfm_msgs</depend>
   <depend>ftncfm_ros</depend>
+  <depend>ftncfm_models</depend>
   <depend>roscpp</depend>
-  <depend>rosbag</depend>
-  <depend>sensor_msgs</depend>
+  <depend>actionlib</depend>
   <depend>std_msgs</depend>
-  <depend>libopencv-dev</depend>
-  <depend>nlohmann-json-dev</depend>
+  <depend>libtorch-dev</depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>python3-torch</test_depend>
+  <test_depend>iproute2</test_depend>
 </package>

@@ -7,13 +7,16 @@ add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs roscpp actionlib sensor_msgs)
 
+# test_support/include: header-only node-test fixtures (gtest main with a spinner, an action
+# client with a locked feedback log), exported in the devel space only, not installed.
 catkin_package(
-  INCLUDE_DIRS include
+  INCLUDE_DIRS include test_support/include
   LIBRARIES ftncfm_ros
   CATKIN_DEPENDS ftncfm_core ftncfm_msgs roscpp actionlib sensor_msgs)
 
-add_library(ftncfm_ros src/conversions.cpp src/status_publisher.cpp)
-target_include_directories(ftncfm_ros PUBLIC include)
+add_library(ftncfm_ros src/conversions.cpp src/status_publisher.cpp src/parameter.cpp)
+target_include_directories(ftncfm_ros PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(ftncfm_ros ${catkin_LIBRARIES})
 add_dependencies(ftncfm_ros ${catkin_EXPORTED_TARGETS})

@@ -5,21 +5,22 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-# ftncfm_sim (the simulator library) needs only ftncfm_core; the recorder and nodes below need ROS.
-find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs ftncfm_ros roscpp rosbag actionlib
-  sensor_msgs geometry_msgs std_msgs tf2_msgs)
+# ftncfm_sim (the simulator library) needs only ftncfm_core; the recorder and nodes below need ROS;
+# only ftncfm_evaluate runs trained checkpoints (ftncfm_models, LibTorch).
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs ftncfm_ros ftncfm_models roscpp
+  rosbag actionlib sensor_msgs geometry_msgs std_msgs tf2_msgs)
 find_package(mujoco REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-# Only ftncfm_evaluate links LibTorch (through ftncfm_models, a target of ftncfm_core's tree) to run
-# trained checkpoints; the simulator library stays Torch-free.
 find_package(Torch REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ftncfm_sim ftncfm_policy_controls ftncfm_recorder
+  LIBRARIES ftncfm_sim ftncfm_policy_controls ftncfm_recorder ftncfm_sim_ros
   CATKIN_DEPENDS ftncfm_core ftncfm_msgs ftncfm_ros roscpp rosbag actionlib sensor_msgs
     geometry_msgs std_msgs tf2_msgs)
+# MuJoCo is not exported through catkin (its CMake config gives an imported target, no variables):
+# a package that links ftncfm_sim calls find_package(mujoco) and links mujoco::mujoco too.
 
 # ROS-free simulator library: scenes, tasks, rendering, experts, evaluation.
 add_library(ftncfm_sim
@@ -39,21 +40,21 @@ add_library(ftncfm_sim
   src/expert_policy.cpp
   src/random_policy.cpp
   src/evaluation.cpp)
-target_include_directories(ftncfm_sim PUBLIC include)
+target_include_directories(ftncfm_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_sim SYSTEM PUBLIC ${ftncfm_core_INCLUDE_DIRS})
 target_link_libraries(ftncfm_sim PUBLIC mujoco::mujoco ${ftncfm_core_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # EGL / OSMesa are loaded at run time (see gl_context.cpp); only their headers are needed here.
 
 # Control experiments: Policy decorators (shuffled instruction, blank image, mean action replay).
-# ingest_resize_policy.cpp resizes closed-loop images as ingest resized the training images.
-add_library(ftncfm_policy_controls src/control_policies.cpp src/ingest_resize_policy.cpp)
-target_include_directories(ftncfm_policy_controls SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(ftncfm_policy_controls PUBLIC ftncfm_sim PRIVATE ftncfm_image)
+add_library(ftncfm_policy_controls src/control_policies.cpp)
+target_link_libraries(ftncfm_policy_controls PUBLIC ftncfm_sim)
 
 # Commands: closed-loop evaluation, the throughput bench, the documentation pictures.
 add_executable(ftncfm_evaluate src/tools/evaluate_main.cpp)
-target_link_libraries(ftncfm_evaluate ftncfm_policy_controls ftncfm_models
+target_include_directories(ftncfm_evaluate SYSTEM PRIVATE ${ftncfm_models_INCLUDE_DIRS})
+target_link_libraries(ftncfm_evaluate ftncfm_policy_controls ${ftncfm_models_LIBRARIES}
   nlohmann_json::nlohmann_json)
 add_executable(sim_montage src/tools/sim_montage.cpp)
 target_include_directories(sim_montage SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -75,11 +76,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_sim ftncfm_sim gtest_main)
   catkin_add_gtest(test_control_policies test/test_control_policies.cpp)
   target_link_libraries(test_control_policies ftncfm_policy_controls gtest_main)
-  catkin_add_gtest(test_ingest_resize_policy test/test_ingest_resize_policy.cpp)
-  target_link_libraries(test_ingest_resize_policy ftncfm_policy_controls ftncfm_image gtest_main)
 endif()
 
-# --- ROS nodes (lead) ---
+# --- ROS: the recorder and its node ---
 # Demonstration bags: the bag writer and the expert recorder (ROS-free interface, rosbag inside).
 add_library(ftncfm_recorder src/bag_episode_writer.cpp src/demo_recorder.cpp src/demo_datasets.cpp)
 target_include_directories(ftncfm_recorder SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
@@ -88,26 +87,29 @@ target_link_libraries(ftncfm_recorder PUBLIC ftncfm_sim ${catkin_LIBRARIES}
   PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 add_dependencies(ftncfm_recorder ${catkin_EXPORTED_TARGETS})
 
-add_executable(record_demos_node src/nodes/record_demos_node.cpp src/nodes/record_demos_server.cpp)
-target_link_libraries(record_demos_node ftncfm_recorder)
+add_library(ftncfm_sim_ros src/record_demos_server.cpp)
+target_link_libraries(ftncfm_sim_ros PUBLIC ftncfm_recorder)
+add_executable(record_demos_node src/nodes/record_demos_node.cpp)
+target_link_libraries(record_demos_node ftncfm_sim_ros)
 # sim_bench times the recorder's episodes (rollout + bag), so it lives with the recorder.
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench ftncfm_recorder nlohmann_json::nlohmann_json)
 add_executable(ftncfm_record src/tools/record_main.cpp)
 target_link_libraries(ftncfm_record ftncfm_recorder)
 
-install(TARGETS ftncfm_recorder
+install(TARGETS ftncfm_recorder ftncfm_sim_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS record_demos_node ftncfm_record sim_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   catkin_add_gtest(test_recorder test/test_recorder.cpp)
   target_link_libraries(test_recorder ftncfm_recorder gtest_main)
   add_rostest_gtest(test_record_demos_node test/record_demos.test test/test_record_demos_node.cpp)
+  target_include_directories(test_record_demos_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_record_demos_node ${catkin_LIBRARIES})
   add_dependencies(test_record_demos_node ${catkin_EXPORTED_TARGETS})
 endif()

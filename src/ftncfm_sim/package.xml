@@ -21,6 +21,7 @@
   <build_depend>nlohmann-json</build_depend>
   <depend>libmujoco-dev</depend>
   <!-- ftncfm_evaluate runs trained checkpoints (ftncfm_models, LibTorch). -->
+  <depend>ftncfm_models</depend>
   <depend>libtorch-dev</depend>
   <depend>opencv</depend>
   <depend>libegl-dev</depend>

@@ -1,5 +1,7 @@
 #include "ftncfm_core/dataset_cache.h"
 
+#include "ftncfm_core/checksum.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,23 +20,6 @@ namespace {
 constexpr char kMagic[8] = {'F', 'T', 'N', 'C', 'F', 'M', 'D', 'S'};
 constexpr size_t kPrefixBytes = 8 + 4 + 4 + 8 + 8;
 constexpr size_t kIoBufferBytes = 1 << 20;
-
-constexpr uint64_t kFnvOffset = 1469598103934665603ull;
-constexpr uint64_t kFnvPrime = 1099511628211ull;
-
-uint64_t fnv1a(uint64_t hash, const uint8_t* data, size_t n) {
-  for (size_t i = 0; i < n; ++i) {
-    hash ^= data[i];
-    hash *= kFnvPrime;
-  }
-  return hash;
-}
-
-std::string hexId(uint64_t checksum) {
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(checksum));
-  return text;
-}
 
 std::runtime_error cacheError(const std::string& path, const std::string& problem) {
   return std::runtime_error("data set cache '" + path + "': " + problem);
@@ -59,7 +44,7 @@ class PayloadSink {
 
   void bytes(const void* data, size_t n) {
     const auto* p = static_cast<const uint8_t*>(data);
-    hash_ = fnv1a(hash_, p, n);
+    hash_ = fnv1a64(p, n, hash_);
     size_ += n;
     if (file_ && n > 0 && std::fwrite(p, 1, n, file_) != n) {
       throw std::runtime_error(std::string("write failed: ") + std::strerror(errno));
@@ -103,7 +88,7 @@ class PayloadSink {
 
  private:
   std::FILE* file_;
-  uint64_t hash_ = kFnvOffset;
+  uint64_t hash_ = kFnv1a64OffsetBasis;
   uint64_t size_ = 0;
 };
 
@@ -262,7 +247,7 @@ DatasetCacheInfo readPrefix(std::FILE* file, const std::string& path) {
   }
   info.payload_bytes = getLittleEndian<uint64_t>(prefix.data() + 16);
   info.checksum = getLittleEndian<uint64_t>(prefix.data() + 24);
-  info.id = hexId(info.checksum);
+  info.id = hex64(info.checksum);
   const uint64_t expected = kPrefixBytes + info.payload_bytes;
   if (file_bytes < expected) {
     throw cacheError(path, "truncated: the header promises " + std::to_string(expected) +
@@ -277,17 +262,17 @@ DatasetCacheInfo readPrefix(std::FILE* file, const std::string& path) {
 
 void verifyChecksum(std::FILE* file, const DatasetCacheInfo& info, const std::string& path) {
   std::vector<uint8_t> buffer(kIoBufferBytes);
-  uint64_t hash = kFnvOffset;
+  uint64_t hash = kFnv1a64OffsetBasis;
   uint64_t left = info.payload_bytes;
   while (left > 0) {
     const size_t n = static_cast<size_t>(std::min<uint64_t>(left, buffer.size()));
     if (std::fread(buffer.data(), 1, n, file) != n) throw cacheError(path, "read failed");
-    hash = fnv1a(hash, buffer.data(), n);
+    hash = fnv1a64(buffer.data(), n, hash);
     left -= n;
   }
   if (hash != info.checksum) {
-    throw cacheError(path, "checksum mismatch (header " + hexId(info.checksum) + ", content " +
-                               hexId(hash) + "): the file is corrupt");
+    throw cacheError(path, "checksum mismatch (header " + hex64(info.checksum) + ", content " +
+                               hex64(hash) + "): the file is corrupt");
   }
 }
 
@@ -364,7 +349,7 @@ std::string saveDatasetCache(const Dataset& dataset, const std::string& path) {
       throw std::runtime_error(std::string("close failed: ") + std::strerror(errno));
     }
     fs::rename(temp, target);
-    return hexId(sink.hash());
+    return hex64(sink.hash());
   } catch (const std::exception& e) {
     fs::remove(temp, ec);
     throw cacheError(path, std::string("cannot write: ") + e.what());
@@ -393,7 +378,7 @@ Dataset loadDatasetCache(const std::string& path, DatasetCacheInfo* info) {
 std::string datasetId(const Dataset& dataset) {
   PayloadSink sink;
   writePayload(dataset, sink);
-  return hexId(sink.hash());
+  return hex64(sink.hash());
 }
 
 }  // namespace ftncfm

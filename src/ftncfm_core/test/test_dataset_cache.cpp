@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/test_support/temp_dir.h"
 
 namespace ftncfm {
 namespace {
@@ -42,14 +43,7 @@ Dataset makeDataset() {
 
 class DatasetCacheTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ftncfm_cache_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    path_ = (dir_ / "sub" / "data.ftds").string();
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { path_ = (dir_ / "sub" / "data.ftds").string(); }
 
   std::string bytesOf(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -68,7 +62,8 @@ class DatasetCacheTest : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
+  test::TempDir tmp_{"cache_test", test::TempDir::kPerTest};
+  fs::path dir_ = tmp_.path();
   std::string path_;
 };
 

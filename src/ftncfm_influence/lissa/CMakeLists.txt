@@ -10,6 +10,7 @@ add_library(ftncfm_lissa
   ${FTNCFM_LISSA_DIR}/src/influence_scores.cpp
   ${FTNCFM_LISSA_DIR}/src/influence_validation.cpp
   ${FTNCFM_LISSA_DIR}/src/lissa.cpp
+  ${FTNCFM_LISSA_DIR}/src/lissa_params.cpp
   ${FTNCFM_LISSA_DIR}/src/rank_statistics.cpp
   ${FTNCFM_LISSA_DIR}/src/reference_solvers.cpp
   ${FTNCFM_LISSA_DIR}/src/regression_problem.cpp

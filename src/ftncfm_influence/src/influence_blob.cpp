@@ -7,41 +7,10 @@
 #include <fstream>
 #include <stdexcept>
 
-namespace ftncfm {
+namespace ftncfm::influence {
 namespace {
-
 namespace fs = std::filesystem;
-constexpr uint64_t kFnvOffset = 14695981039346656037ull;
-constexpr uint64_t kFnvPrime = 1099511628211ull;
-
-uint64_t fnv1a(uint64_t hash, const char* data, size_t n) {
-  for (size_t i = 0; i < n; ++i) {
-    hash ^= static_cast<uint8_t>(data[i]);
-    hash *= kFnvPrime;
-  }
-  return hash;
-}
-
-std::string hex16(uint64_t value) {
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
-  return text;
-}
-
 }  // namespace
-
-std::string fileChecksum(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + path + " to checksum it");
-  std::vector<char> buffer(1 << 20);
-  uint64_t hash = kFnvOffset;
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    hash = fnv1a(hash, buffer.data(), static_cast<size_t>(in.gcount()));
-  }
-  if (in.bad()) throw std::runtime_error("read error in " + path);
-  return hex16(hash);
-}
 
 std::vector<uint8_t> readFilePiece(const std::string& path, uint64_t offset, uint32_t max_bytes,
                                    uint64_t* total_bytes) {
@@ -115,4 +84,4 @@ std::string BlobCache::ensure(const std::string& checksum, uint64_t expected_byt
   return path;
 }
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

@@ -6,12 +6,14 @@
 #include <stdexcept>
 
 #include "ftncfm_core/dataset_cache.h"
-#include "ftncfm_core/policy_model.h"
 #include "ftncfm_influence/influence_scores.h"
 #include "ftncfm_influence/lissa.h"
 #include "ftncfm_influence/policy_problem.h"
+#include "ftncfm_models/policy_model.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
+
+using models::PolicyModel;
 
 struct InfluenceEngine::Impl {
   Impl(const std::string& dataset_path, const std::string& model_path)
@@ -38,24 +40,7 @@ size_t InfluenceEngine::parameterCount() const { return impl_->model.parameterCo
 
 namespace {
 
-influence::LissaParams toLissaParams(const LissaSettings& s, uint64_t seed) {
-  influence::LissaParams p;
-  p.depth = s.depth;
-  p.damping = s.damping;
-  p.minibatch_size = s.minibatch_size;
-  p.repeats = s.repeats;
-  p.scale = s.scale;
-  p.scale_margin = s.scale_margin;
-  p.power_iterations = s.power_iterations;
-  p.power_batch_size = s.power_batch_size;
-  if (s.hessian == "gauss_newton") {
-    p.hessian = influence::HessianKind::kGaussNewton;
-  } else if (s.hessian == "exact") {
-    p.hessian = influence::HessianKind::kExact;
-  } else {
-    throw std::invalid_argument("lissa hessian must be 'gauss_newton' or 'exact', not '" +
-                                s.hessian + "'");
-  }
+LissaParams withSeed(LissaParams p, uint64_t seed) {
   p.seed = seed;
   return p;
 }
@@ -64,14 +49,14 @@ influence::LissaParams toLissaParams(const LissaSettings& s, uint64_t seed) {
 
 TaskSolution InfluenceEngine::solveTask(const std::string& task,
                                         const std::vector<size_t>& validation,
-                                        const LissaSettings& settings, uint64_t seed) const {
+                                        const LissaParams& settings, uint64_t seed) const {
   if (validation.empty()) {
     throw std::invalid_argument("task '" + task + "' has no validation samples: s_val needs them");
   }
   const std::vector<int64_t> val(validation.begin(), validation.end());
-  const auto g_val = influence::mean_loss_gradient(impl_->problem, val);
-  const auto lissa = influence::lissa_inverse_hvp(impl_->problem, g_val, impl_->train,
-                                                  toLissaParams(settings, seed));
+  const auto g_val = influence::meanLossGradient(impl_->problem, val);
+  const auto lissa =
+      influence::lissaInverseHvp(impl_->problem, g_val, impl_->train, withSeed(settings, seed));
   TaskSolution out;
   out.task = task;
   const auto s_val = lissa.solution.detach().to(at::kFloat).contiguous();
@@ -112,11 +97,11 @@ std::vector<double> InfluenceEngine::score(const std::vector<uint32_t>& samples,
     const size_t end = std::min(samples.size(), begin + chunk_size);
     const std::vector<int64_t> chunk(samples.begin() + static_cast<std::ptrdiff_t>(begin),
                                      samples.begin() + static_cast<std::ptrdiff_t>(end));
-    const auto part = influence::directional_derivatives(impl_->problem, direction, chunk, options);
+    const auto part = influence::directionalDerivatives(impl_->problem, direction, chunk, options);
     scores.insert(scores.end(), part.begin(), part.end());
     if (after_chunk) after_chunk(c + 1, chunks);
   }
   return scores;
 }
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

@@ -8,7 +8,7 @@
 #include "ftncfm_influence/elite_selection.h"
 #include "ftncfm_influence/influence_blob.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
 namespace {
 
 BlobInfo describeBlob(const std::string& path) {
@@ -189,7 +189,7 @@ InfluenceResults InfluenceScoringJob::results(double seconds) const {
     std::vector<double> scores;
     for (size_t i = first; i < r.records.size(); ++i) scores.push_back(r.records[i].base_score);
     const std::vector<int64_t> one_task(scores.size(), 0);
-    for (int64_t pos : influence::select_elites(scores, one_task, params_.elite_fraction)) {
+    for (int64_t pos : influence::selectElites(scores, one_task, params_.elite_fraction)) {
       r.records[first + static_cast<size_t>(pos)].elite = true;
     }
   }
@@ -206,4 +206,4 @@ InfluenceResults InfluenceScoringJob::results(double seconds) const {
   return r;
 }
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

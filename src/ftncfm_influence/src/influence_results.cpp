@@ -7,12 +7,12 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-namespace ftncfm {
+namespace ftncfm::influence {
 namespace {
 
 using nlohmann::json;
 
-json toJson(const LissaSettings& s) {
+json toJson(const LissaParams& s) {
   return {{"depth", s.depth},
           {"damping", s.damping},
           {"minibatch_size", s.minibatch_size},
@@ -21,12 +21,12 @@ json toJson(const LissaSettings& s) {
           {"scale_margin", s.scale_margin},
           {"power_iterations", s.power_iterations},
           {"power_batch_size", s.power_batch_size},
-          {"hessian", s.hessian},
+          {"hessian", hessianKindName(s.hessian)},
           {"seed", s.seed}};
 }
 
-LissaSettings lissaFromJson(const json& j) {
-  LissaSettings s;
+LissaParams lissaFromJson(const json& j) {
+  LissaParams s;
   s.depth = j.at("depth");
   s.damping = j.at("damping");
   s.minibatch_size = j.at("minibatch_size");
@@ -35,7 +35,7 @@ LissaSettings lissaFromJson(const json& j) {
   s.scale_margin = j.at("scale_margin");
   s.power_iterations = j.at("power_iterations");
   s.power_batch_size = j.at("power_batch_size");
-  s.hessian = j.at("hessian");
+  s.hessian = hessianKindFromName(j.at("hessian").get<std::string>());
   s.seed = j.at("seed");
   return s;
 }
@@ -175,4 +175,4 @@ InfluenceResults readInfluenceResults(const std::string& path) {
   }
 }
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

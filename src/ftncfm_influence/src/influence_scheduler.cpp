@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace ftncfm {
+namespace ftncfm::influence {
 
 ShardScheduler::ShardScheduler(size_t shards, double heartbeat_timeout)
     : state_(shards), timeout_(heartbeat_timeout) {
@@ -76,4 +76,4 @@ size_t ShardScheduler::liveWorkers(double now) const {
   return live;
 }
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

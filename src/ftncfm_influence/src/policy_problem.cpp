@@ -6,9 +6,15 @@
 #include <stdexcept>
 #include <string>
 
-#include "ftncfm_core/policy_net.h"
+#include "ftncfm_models/policy_net.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
+
+using models::Batch;
+using models::BatchEncoder;
+using models::Normalizer;
+using models::PolicyModel;
+using models::PolicyNetImpl;
 namespace {
 
 std::vector<size_t> toSampleIndices(const at::Tensor& idx, size_t n) {
@@ -91,4 +97,4 @@ influence::RegressionProblem makeEncodedPolicyProblem(PolicyModel& model, const 
   return problem;
 }
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

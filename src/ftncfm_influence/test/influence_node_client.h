@@ -2,7 +2,6 @@
 // (test/influence_coordinator_test.yaml), its single-process reference, and an action client.
 #pragma once
 
-#include <actionlib/client/simple_action_client.h>
 #include <ftncfm_msgs/ScoreInfluenceAction.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -12,23 +11,19 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_influence/influence_job.h"
+#include "ftncfm_ros/test_support/action_test_client.h"
 #include "influence_test_data.h"
 
 namespace ftncfm::test {
 
-using ScoreClient = actionlib::SimpleActionClient<ftncfm_msgs::ScoreInfluenceAction>;
-
-inline std::string scratchDir(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("ftncfm_" + name + "_" + std::to_string(::getpid())))
-      .string();
-}
+using ScoreClient = ActionTestClient<ftncfm_msgs::ScoreInfluenceAction>;
 
 // The goal whose job equals tinyJobParams(files) under the test configuration.
-inline ftncfm_msgs::ScoreInfluenceGoal tinyGoal(const InfluenceFixtureFiles& files,
+inline ftncfm_msgs::ScoreInfluenceGoal tinyGoal(const test::ModelFixtureFiles& files,
                                                 const std::string& output_path) {
-  const InfluenceJobParams p = tinyJobParams(files);
+  const influence::InfluenceJobParams p = tinyJobParams(files);
   ftncfm_msgs::ScoreInfluenceGoal goal;
   goal.dataset_path = files.dataset_path;
   goal.model_path = files.model_path;
@@ -39,26 +34,18 @@ inline ftncfm_msgs::ScoreInfluenceGoal tinyGoal(const InfluenceFixtureFiles& fil
   return goal;
 }
 
-inline std::vector<double> referenceScores(const InfluenceFixtureFiles& files) {
-  InfluenceScoringJob job(tinyJobParams(files), {}, CancelToken());
+inline std::vector<double> referenceScores(const test::ModelFixtureFiles& files) {
+  influence::InfluenceScoringJob job(tinyJobParams(files), {}, CancelToken());
   job.scoreAllLocally("reference", CancelToken());
   std::vector<double> scores;
   for (const auto& row : job.results(0).records) scores.push_back(row.base_score);
   return scores;
 }
 
-inline std::vector<double> scoresOf(const InfluenceResults& results) {
+inline std::vector<double> scoresOf(const influence::InfluenceResults& results) {
   std::vector<double> scores;
   for (const auto& row : results.records) scores.push_back(row.base_score);
   return scores;
-}
-
-inline int runNodeTests(int argc, char** argv, const std::string& name) {
-  ros::init(argc, argv, name);
-  ::testing::InitGoogleTest(&argc, argv);
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  return RUN_ALL_TESTS();
 }
 
 }  // namespace ftncfm::test

@@ -1,28 +1,24 @@
-// Small data the influence tests make themselves: a toy data set with two tasks (each with its own
-// validation episode) saved as a data set cache, and a freshly initialized tiny policy checkpoint.
+// The influence tests' small job on the shared model fixture (ftncfm_models test_support): chunks
+// of 4, shards of 2 chunks, LiSSA depth 8.
 #pragma once
 
-#include <string>
-
-#include "ftncfm_core/dataset.h"
-#include "ftncfm_core/model_config.h"
 #include "ftncfm_influence/influence_job.h"
+#include "ftncfm_models/test_support/tiny_model.h"
 
 namespace ftncfm::test {
 
-ModelConfig tinyInfluenceModelConfig();
-// 8 episodes x 6 steps of 16x16 images; episodes alternate between "task_a" and "task_b"; the last
-// two episodes (one per task) are the validation split.
-Dataset tinyInfluenceDataset(uint64_t seed = 3);
-
-struct InfluenceFixtureFiles {
-  std::string dataset_path;
-  std::string model_path;
-};
-// Writes <dir>/toy.ftncfmds and <dir>/guide.ckpt (creating dir).
-InfluenceFixtureFiles writeInfluenceFixture(const std::string& dir, uint64_t seed = 3);
-
-// Small, fast job parameters for these files: chunks of 4, shards of 2 chunks, LiSSA depth 8.
-InfluenceJobParams tinyJobParams(const InfluenceFixtureFiles& files);
+inline influence::InfluenceJobParams tinyJobParams(const test::ModelFixtureFiles& files) {
+  influence::InfluenceJobParams p;
+  p.dataset_path = files.dataset_path;
+  p.model_path = files.model_path;
+  p.chunk_size = 4;
+  p.chunks_per_shard = 2;
+  p.lissa.depth = 8;
+  p.lissa.minibatch_size = 8;
+  p.lissa.power_iterations = 5;
+  p.lissa.power_batch_size = 16;
+  p.lissa.seed = 11;
+  return p;
+}
 
 }  // namespace ftncfm::test

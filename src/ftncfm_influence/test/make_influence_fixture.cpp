@@ -9,7 +9,7 @@ int main(int argc, char** argv) {
     std::cerr << "usage: make_influence_fixture DIR\n";
     return 2;
   }
-  const auto files = ftncfm::test::writeInfluenceFixture(argv[1]);
+  const auto files = ftncfm::test::writeModelFixture(argv[1]);
   std::cout << files.dataset_path << "\n" << files.model_path << "\n";
   return 0;
 }

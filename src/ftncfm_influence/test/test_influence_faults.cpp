@@ -7,7 +7,7 @@
 
 #include "influence_node_client.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
 namespace {
 
 namespace fs = std::filesystem;
@@ -16,24 +16,24 @@ class InfluenceFaults : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = test::scratchDir("influence_faults");
-    files_ = test::writeInfluenceFixture(dir_);
+    files_ = test::writeModelFixture(dir_);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
-  void SetUp() override { ASSERT_TRUE(client_.waitForServer(ros::Duration(60.0))); }
+  void SetUp() override { ASSERT_TRUE(client_.connect(60.0)); }
 
-  test::ScoreClient client_{"/influence_coordinator/score_influence", true};
+  test::ScoreClient client_{"/influence_coordinator/score_influence"};
   static std::string dir_;
-  static test::InfluenceFixtureFiles files_;
+  static test::ModelFixtureFiles files_;
 };
 std::string InfluenceFaults::dir_;
-test::InfluenceFixtureFiles InfluenceFaults::files_;
+test::ModelFixtureFiles InfluenceFaults::files_;
 
 // Runs first (gtest keeps the order of definition), while influence_worker_dies is still alive.
 TEST_F(InfluenceFaults, ShardOfAWorkerThatDiesMidShardIsReassignedAndScoredOnce) {
   const std::string output = dir_ + "/reassigned/influence.json";
-  client_.sendGoal(test::tinyGoal(files_, output));
-  ASSERT_TRUE(client_.waitForResult(ros::Duration(180.0)));
-  const auto result = client_.getResult();
+  ASSERT_NE(client_.run(test::tinyGoal(files_, output), 180.0),
+            actionlib::SimpleClientGoalState::LOST);
+  const auto result = client_.result();
   ASSERT_TRUE(result->success) << result->error;
 
   const InfluenceResults saved = readInfluenceResults(output);
@@ -74,28 +74,20 @@ TEST_F(InfluenceFaults, CancelLeavesNoResultsFile) {
         std::lock_guard<std::mutex> lock(mutex);
         status = msg->state;
       });
-  bool scoring = false;
   const std::string out_dir = dir_ + "/cancelled";
-  client_.sendGoal(test::tinyGoal(files_, out_dir + "/influence.json"),
-                   test::ScoreClient::SimpleDoneCallback(),
-                   test::ScoreClient::SimpleActiveCallback(),
-                   [&](const ftncfm_msgs::ScoreInfluenceFeedbackConstPtr& f) {
-                     std::lock_guard<std::mutex> lock(mutex);
-                     scoring |= f->progress.stage == "scoring";
-                   });
-  const ros::Time until = ros::Time::now() + ros::Duration(90.0);
-  while (ros::Time::now() < until) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (scoring) break;
-    }
-    ros::Duration(0.02).sleep();
-  }
+  client_.send(test::tinyGoal(files_, out_dir + "/influence.json"));
+  const bool scoring = client_.waitForFeedback(
+      [](const auto& feedback) {
+        for (const auto& f : feedback)
+          if (f.progress.stage == "scoring") return true;
+        return false;
+      },
+      90.0);
   ASSERT_TRUE(scoring) << "no scoring feedback before the deadline";
-  client_.cancelGoal();
-  ASSERT_TRUE(client_.waitForResult(ros::Duration(90.0)));
-  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::PREEMPTED);
-  EXPECT_FALSE(client_.getResult()->success);
+  client_.client().cancelGoal();
+  ASSERT_TRUE(client_.wait(90.0));
+  EXPECT_EQ(client_.state(), actionlib::SimpleClientGoalState::PREEMPTED);
+  EXPECT_FALSE(client_.result()->success);
   EXPECT_FALSE(fs::exists(out_dir + "/influence.json"));
   if (fs::exists(out_dir)) {
     EXPECT_TRUE(fs::is_empty(out_dir)) << "temporary file left behind";
@@ -108,15 +100,13 @@ TEST_F(InfluenceFaults, CancelLeavesNoResultsFile) {
 TEST_F(InfluenceFaults, UnknownTaskAbortsWithItsName) {
   auto goal = test::tinyGoal(files_, dir_ + "/bad/influence.json");
   goal.tasks = {"no_such_task"};
-  client_.sendGoal(goal);
-  ASSERT_TRUE(client_.waitForResult(ros::Duration(90.0)));
-  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::ABORTED);
-  EXPECT_NE(client_.getResult()->error.find("no_such_task"), std::string::npos);
+  EXPECT_EQ(client_.run(goal, 90.0), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_NE(client_.result()->error.find("no_such_task"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ + "/bad/influence.json"));
 }
 
 }  // namespace
-}  // namespace ftncfm
+}  // namespace ftncfm::influence
 
 int main(int argc, char** argv) {
   return ftncfm::test::runNodeTests(argc, argv, "test_influence_faults");

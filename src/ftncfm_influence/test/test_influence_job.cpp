@@ -9,11 +9,12 @@
 #include <set>
 
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_influence/influence_blob.h"
 #include "ftncfm_influence/influence_job.h"
 #include "influence_test_data.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
 namespace {
 
 namespace fs = std::filesystem;
@@ -21,9 +22,8 @@ namespace fs = std::filesystem;
 class InfluenceJobTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = (fs::temp_directory_path() / ("ftncfm_influence_job_" + std::to_string(::getpid())))
-               .string();
-    files_ = test::writeInfluenceFixture(dir_);
+    dir_ = test::scratchDir("influence_job");
+    files_ = test::writeModelFixture(dir_);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
@@ -34,10 +34,10 @@ class InfluenceJobTest : public ::testing::Test {
   }
 
   static std::string dir_;
-  static test::InfluenceFixtureFiles files_;
+  static test::ModelFixtureFiles files_;
 };
 std::string InfluenceJobTest::dir_;
-test::InfluenceFixtureFiles InfluenceJobTest::files_;
+test::ModelFixtureFiles InfluenceJobTest::files_;
 
 TEST(ShardSchedulerTest, ReassignsSilentWorkersAndAcceptsOneResultPerShard) {
   ShardScheduler s(3, 1.0);
@@ -164,7 +164,7 @@ TEST_F(InfluenceJobTest, BadRequestsAreClearErrors) {
     EXPECT_NE(std::string(err.what()).find("task_z"), std::string::npos);
   }
 
-  Dataset data = test::tinyInfluenceDataset();
+  Dataset data = test::tinyTwoTaskDataset();
   for (Sample& s : data.samples) {
     if (s.id.episode == 0) s.task = "task_c";  // training samples only, no validation episode
   }
@@ -212,4 +212,4 @@ TEST_F(InfluenceJobTest, BlobCacheVerifiesWhatItFetches) {
 }
 
 }  // namespace
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

@@ -10,7 +10,7 @@
 #include "ftncfm_influence/influence_blob.h"
 #include "influence_node_client.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
 namespace {
 
 namespace fs = std::filesystem;
@@ -32,7 +32,7 @@ TEST(InfluenceNodes, KWorkersGiveTheSingleProcessScoresBitForBit) {
   ASSERT_FALSE(removed) << "cannot empty " << work_root << ": " << removed.message();
 
   const std::string dir = test::scratchDir("influence_nodes");
-  const auto files = test::writeInfluenceFixture(dir);
+  const auto files = test::writeModelFixture(dir);
   const auto reference = test::referenceScores(files);
 
   std::mutex mutex;
@@ -50,18 +50,14 @@ TEST(InfluenceNodes, KWorkersGiveTheSingleProcessScoresBitForBit) {
         summary = *msg;
       });
 
-  test::ScoreClient client("/influence_coordinator/score_influence", true);
-  ASSERT_TRUE(client.waitForServer(ros::Duration(60.0)));
-  std::vector<ftncfm_msgs::Progress> feedback;
+  test::ScoreClient client("/influence_coordinator/score_influence");
+  ASSERT_TRUE(client.connect(60.0));
   const std::string output = dir + "/out/influence.json";
-  client.sendGoal(test::tinyGoal(files, output), test::ScoreClient::SimpleDoneCallback(),
-                  test::ScoreClient::SimpleActiveCallback(),
-                  [&](const ftncfm_msgs::ScoreInfluenceFeedbackConstPtr& f) {
-                    std::lock_guard<std::mutex> lock(mutex);
-                    feedback.push_back(f->progress);
-                  });
-  ASSERT_TRUE(client.waitForResult(ros::Duration(180.0)));
-  const auto result = client.getResult();
+  ASSERT_NE(client.run(test::tinyGoal(files, output), 180.0),
+            actionlib::SimpleClientGoalState::LOST);
+  std::vector<ftncfm_msgs::Progress> feedback;
+  for (const auto& f : client.feedback()) feedback.push_back(f.progress);
+  const auto result = client.result();
   ASSERT_TRUE(result->success) << result->error;
   EXPECT_EQ(result->output_path, output);
   EXPECT_EQ(result->samples_scored, reference.size());
@@ -121,7 +117,7 @@ TEST(InfluenceNodes, KWorkersGiveTheSingleProcessScoresBitForBit) {
 }
 
 }  // namespace
-}  // namespace ftncfm
+}  // namespace ftncfm::influence
 
 int main(int argc, char** argv) {
   return ftncfm::test::runNodeTests(argc, argv, "test_influence_nodes");

@@ -4,20 +4,22 @@
 
 #include <random>
 
-#include "ftncfm_core/policy_model.h"
-#include "ftncfm_core/policy_net.h"
 #include "ftncfm_influence/influence_scores.h"
 #include "ftncfm_influence/policy_problem.h"
+#include "ftncfm_models/policy_model.h"
+#include "ftncfm_models/policy_net.h"
 #include "influence_test_data.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
+
+using models::PolicyModel;
 namespace {
 
 class PolicyProblemTest : public ::testing::Test {
  protected:
-  Dataset data_ = test::tinyInfluenceDataset();
-  PolicyModel model_ =
-      PolicyModel::forData(test::tinyInfluenceModelConfig(), data_, data_.train_indices, 5);
+  Dataset data_ = test::tinyTwoTaskDataset();
+  PolicyModel model_ = PolicyModel::forData(test::tinyModelConfig(test::kFixtureModelWidth), data_,
+                                            data_.train_indices, 5);
 };
 
 torch::Tensor seededDirection(int64_t n, uint32_t seed) {
@@ -31,12 +33,12 @@ torch::Tensor seededDirection(int64_t n, uint32_t seed) {
 TEST_F(PolicyProblemTest, BatchedScoresEqualExplicitPerSampleGradientDotProducts) {
   const auto problem = makePolicyProblem(model_, data_);
   ASSERT_EQ(problem.size, static_cast<int64_t>(data_.samples.size()));
-  ASSERT_EQ(influence::parameter_count(problem), static_cast<int64_t>(model_.parameterCount()));
-  const auto u = seededDirection(influence::parameter_count(problem), 7);
+  ASSERT_EQ(influence::parameterCount(problem), static_cast<int64_t>(model_.parameterCount()));
+  const auto u = seededDirection(influence::parameterCount(problem), 7);
 
   std::vector<int64_t> indices;
   for (size_t i = 0; i < data_.samples.size(); i += 3) indices.push_back(static_cast<int64_t>(i));
-  const auto scores = influence::directional_derivatives(problem, u, indices, {5});
+  const auto scores = influence::directionalDerivatives(problem, u, indices, {5});
   ASSERT_EQ(scores.size(), indices.size());
 
   auto& net = model_.net();
@@ -62,13 +64,13 @@ TEST_F(PolicyProblemTest, LossIsThePolicyTrainingMseOnNormalizedActions) {
   const auto problem = makePolicyProblem(model_, data_);
   const std::vector<size_t> some = {0, 5, 11, 30};
   const std::vector<int64_t> idx(some.begin(), some.end());
-  const double adapter = influence::mean_loss(problem, influence::index_tensor(idx)).item<double>();
+  const double adapter = influence::meanLoss(problem, influence::indexTensor(idx)).item<double>();
   EXPECT_NEAR(adapter, model_.loss(data_, some), 1e-6);
 }
 
 TEST_F(PolicyProblemTest, OutOfRangeIndexIsAClearError) {
   const auto problem = makePolicyProblem(model_, data_);
-  const auto bad = influence::index_tensor({static_cast<int64_t>(data_.samples.size())});
+  const auto bad = influence::indexTensor({static_cast<int64_t>(data_.samples.size())});
   EXPECT_THROW(problem.predict(bad), std::out_of_range);
   EXPECT_THROW(problem.target(bad), std::out_of_range);
 }
@@ -78,14 +80,14 @@ TEST_F(PolicyProblemTest, EncodedOnceGivesTheSameScoresAsEncodingEachBatch) {
   const std::vector<size_t> rows = {3, 1, 20, 7, 30, 12};
   const auto encoded = makeEncodedPolicyProblem(model_, data_, rows);
   ASSERT_EQ(encoded.size, static_cast<int64_t>(rows.size()));
-  const auto u = seededDirection(influence::parameter_count(problem), 9);
+  const auto u = seededDirection(influence::parameterCount(problem), 9);
   const std::vector<int64_t> by_sample(rows.begin(), rows.end());
-  const auto expected = influence::directional_derivatives(problem, u, by_sample, {4});
-  const auto got = influence::directional_derivatives(encoded, u, {0, 1, 2, 3, 4, 5}, {4});
+  const auto expected = influence::directionalDerivatives(problem, u, by_sample, {4});
+  const auto got = influence::directionalDerivatives(encoded, u, {0, 1, 2, 3, 4, 5}, {4});
   ASSERT_EQ(got.size(), expected.size());
   for (size_t k = 0; k < got.size(); ++k) EXPECT_EQ(got[k], expected[k]) << "row " << k;
-  EXPECT_THROW(encoded.predict(influence::index_tensor({6})), std::out_of_range);
+  EXPECT_THROW(encoded.predict(influence::indexTensor({6})), std::out_of_range);
 }
 
 }  // namespace
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

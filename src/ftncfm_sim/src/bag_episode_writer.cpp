@@ -1,5 +1,7 @@
 #include "ftncfm_sim/bag_episode_writer.h"
 
+#include "ftncfm_core/bag_layout.h"
+
 #include <geometry_msgs/PoseStamped.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -96,10 +98,10 @@ void BagEpisodeWriter::beginEpisode(const EpisodeHeader& header) {
   in_episode_ = true;
   last_time_ = 0.0;
   const ros::Time t(stamp(0.0));
-  bag_->write("/episode", t, text("start " + std::to_string(header.index)));
-  bag_->write("/task", t, text(header.task), latchedStringHeader());
-  bag_->write("/instruction", t, text(header.instruction), latchedStringHeader());
-  bag_->write("/scene_spec", t, text(header.scene_spec_json), latchedStringHeader());
+  bag_->write(bag_layout::kEpisodeTopic, t, text(bag_layout::episodeStartMarker(header.index)));
+  bag_->write(bag_layout::kTaskTopic, t, text(header.task), latchedStringHeader());
+  bag_->write(bag_layout::kInstructionTopic, t, text(header.instruction), latchedStringHeader());
+  bag_->write(bag_layout::kSceneSpecTopic, t, text(header.scene_spec_json), latchedStringHeader());
 }
 
 void BagEpisodeWriter::writeStep(const RecordedStep& step) {
@@ -119,7 +121,7 @@ void BagEpisodeWriter::writeStep(const RecordedStep& step) {
     msg.encoding = "rgb8";
     msg.step = image.width * 3;
     msg.data = image.rgb;
-    bag_->write("/camera/image_raw", t, msg);
+    bag_->write(bag_layout::kImageTopic, t, msg);
   } else {
     cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
     cv::Mat bgr;
@@ -130,7 +132,7 @@ void BagEpisodeWriter::writeStep(const RecordedStep& step) {
     if (options_.image_format == "jpeg") params = {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality};
     cv::imencode(options_.image_format == "jpeg" ? ".jpg" : ".png", bgr, msg.data, params);
     msg.format = "rgb8; " + options_.image_format + " compressed bgr8";
-    bag_->write("/camera/image_raw/compressed", t, msg);
+    bag_->write(bag_layout::kCompressedImageTopic, t, msg);
   }
 
   sensor_msgs::CameraInfo info;
@@ -143,26 +145,26 @@ void BagEpisodeWriter::writeStep(const RecordedStep& step) {
   info.K = {cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1};
   info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   info.P = {cam.fx, 0, cam.cx, 0, 0, cam.fy, cam.cy, 0, 0, 0, 1, 0};
-  bag_->write("/camera/camera_info", t, info);
+  bag_->write(bag_layout::kCameraInfoTopic, t, info);
 
   sensor_msgs::JointState joints;
   joints.header.stamp = t;
   joints.name = step.joint_names;
   joints.position = step.joint_positions;
   joints.velocity = step.joint_velocities;
-  bag_->write("/joint_states", t, joints);
+  bag_->write(bag_layout::kJointStatesTopic, t, joints);
 
   geometry_msgs::PoseStamped ee;
   ee.header.stamp = t;
   ee.header.frame_id = kWorldFrame;
   ee.pose = toPose(step.end_effector);
-  bag_->write("/ee_pose", t, ee);
+  bag_->write(bag_layout::kEndEffectorPoseTopic, t, ee);
 
   sensor_msgs::Joy action;
   action.header.stamp = t;
   action.header.frame_id = kWorldFrame;
   action.axes = step.action;
-  bag_->write("/action", t, action);
+  bag_->write(bag_layout::kActionTopic, t, action);
 
   tf2_msgs::TFMessage tf;
   for (const auto& [name, pose] : step.objects) {
@@ -176,13 +178,13 @@ void BagEpisodeWriter::writeStep(const RecordedStep& step) {
     tr.transform.rotation = toPose(pose).orientation;
     tf.transforms.push_back(tr);
   }
-  bag_->write("/tf", t, tf);
+  bag_->write(bag_layout::kTfTopic, t, tf);
 }
 
 void BagEpisodeWriter::endEpisode(bool success) {
   if (!in_episode_) throw std::logic_error("endEpisode outside an episode");
-  bag_->write("/episode", ros::Time(stamp(last_time_)),
-              text("end " + std::to_string(episode_.index) + (success ? " success" : " failure")));
+  bag_->write(bag_layout::kEpisodeTopic, ros::Time(stamp(last_time_)),
+              text(bag_layout::episodeEndMarker(episode_.index, success)));
   in_episode_ = false;
   episode_start_ = stamp(last_time_) + kEpisodeGap;
 }

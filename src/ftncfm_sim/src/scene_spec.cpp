@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftncfm_core/checksum.h"
+
 namespace ftncfm {
 namespace sim {
 
@@ -158,14 +160,8 @@ void SceneSpec::validate() const {
 
 std::string SceneSpec::hash() const {
   const std::string text = specToJson(*this).dump();
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  // The legacy basis: recorded bags carry these hashes (checksum.h).
+  return hex64(fnv1a64(text, kFnv1a64LegacyBasis));
 }
 
 std::string SceneSpec::toJson() const {

@@ -2,16 +2,14 @@
 
 #include <cmath>
 
+#include "ftncfm_core/checksum.h"
+
 namespace ftncfm {
 namespace sim {
 
 SeededRandom::SeededRandom(uint64_t seed, const std::string& label) : state_(seed) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : label) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  state_ ^= h;
+  // The legacy basis keeps every recorded scene layout as it was (checksum.h).
+  state_ ^= fnv1a64(label, kFnv1a64LegacyBasis);
   next();
 }
 

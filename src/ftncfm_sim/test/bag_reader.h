@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/bag_layout.h"
+
 struct RecordedBag {
   std::map<std::string, std::string> types;  // topic -> datatype
   std::map<std::string, size_t> counts;      // topic -> messages
@@ -44,10 +46,10 @@ inline RecordedBag readRecordedBag(const std::string& path) {
     if (auto joy = m.instantiate<sensor_msgs::Joy>()) out.actions.push_back(*joy);
     if (auto info = m.instantiate<sensor_msgs::CameraInfo>()) out.camera_info = *info;
     if (auto s = m.instantiate<std_msgs::String>()) {
-      if (topic == "/episode") out.markers.push_back(s->data);
-      if (topic == "/scene_spec") out.scene_spec = s->data;
-      if (topic == "/instruction") out.instruction = s->data;
-      if (topic == "/task") out.task = s->data;
+      if (topic == ftncfm::bag_layout::kEpisodeTopic) out.markers.push_back(s->data);
+      if (topic == ftncfm::bag_layout::kSceneSpecTopic) out.scene_spec = s->data;
+      if (topic == ftncfm::bag_layout::kInstructionTopic) out.instruction = s->data;
+      if (topic == ftncfm::bag_layout::kTaskTopic) out.task = s->data;
     }
   }
   return out;

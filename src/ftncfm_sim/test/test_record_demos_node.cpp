@@ -1,5 +1,4 @@
 // Exercises record_demos_node over its service, its action and its topics.
-#include <actionlib/client/simple_action_client.h>
 #include <ftncfm_msgs/ListTasks.h>
 #include <ftncfm_msgs/PipelineStatus.h>
 #include <ftncfm_msgs/RecordDemosAction.h>
@@ -7,51 +6,60 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 
+#include <unistd.h>
 #include <atomic>
 #include <filesystem>
 #include <mutex>
-#include <unistd.h>
+
+#include "ftncfm_core/test_support/temp_dir.h"
+#include "ftncfm_ros/test_support/action_test_client.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-using Client = actionlib::SimpleActionClient<ftncfm_msgs::RecordDemosAction>;
+using Client = ftncfm::test::ActionTestClient<ftncfm_msgs::RecordDemosAction>;
 
 class RecordDemosNodeTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ftncfm_node_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    ASSERT_TRUE(client_.waitForServer(ros::Duration(30.0)));
+    ASSERT_TRUE(client_.connect(30.0));
     status_sub_ = nh_.subscribe<ftncfm_msgs::PipelineStatus>(
         "/record_demos/record_demos/status_summary", 10,
-        [this](const ftncfm_msgs::PipelineStatus::ConstPtr& msg) { last_status_ = *msg; });
-    frame_sub_ = nh_.subscribe<sensor_msgs::Image>(
-        "/record_demos/camera/image_raw", 10,
-        [this](const sensor_msgs::Image::ConstPtr& msg) {
-          frame_width_ = msg->width;
-          ++frames_;
+        [this](const ftncfm_msgs::PipelineStatus::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(status_mutex_);
+          last_status_ = *msg;
         });
+    frame_sub_ = nh_.subscribe<sensor_msgs::Image>("/record_demos/camera/image_raw", 10,
+                                                   [this](const sensor_msgs::Image::ConstPtr& msg) {
+                                                     frame_width_ = msg->width;
+                                                     ++frames_;
+                                                   });
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   bool waitForStatus(uint8_t state, double seconds) {
     const ros::Time until = ros::Time::now() + ros::Duration(seconds);
     while (ros::Time::now() < until) {
-      if (last_status_.state == state) return true;
+      if (lastStatus().state == state) return true;
       ros::Duration(0.05).sleep();
     }
     return false;
   }
 
   ros::NodeHandle nh_;
-  Client client_{"/record_demos/record_demos", true};
+  Client client_{"/record_demos/record_demos"};
   ros::Subscriber status_sub_, frame_sub_;
+  // The status arrives on the spinner's thread: read it through lastStatus().
+  ftncfm_msgs::PipelineStatus lastStatus() {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    return last_status_;
+  }
+
+  std::mutex status_mutex_;
   ftncfm_msgs::PipelineStatus last_status_;
   std::atomic<int> frames_{0};
   std::atomic<uint32_t> frame_width_{0};
-  fs::path dir_;
+  ftncfm::test::TempDir tmp_{"record_demos_node", ftncfm::test::TempDir::kPerTest};
+  fs::path dir_ = tmp_.path();
 };
 
 TEST_F(RecordDemosNodeTest, ListTasksNamesEveryTaskWithFamilyAndInstruction) {
@@ -77,34 +85,24 @@ TEST_F(RecordDemosNodeTest, RecordsBagsWithFeedbackFramesAndFinalStatus) {
   goal.seed = 5;
   goal.output_dir = dir_.string();
   goal.compression = "lz4";
-  // Feedback arrives on the spinner thread and on its own topic, so it may trail the result.
-  std::mutex feedback_mutex;
-  std::vector<ftncfm_msgs::Progress> feedback;
-  client_.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                   [&](const ftncfm_msgs::RecordDemosFeedbackConstPtr& fb) {
-                     std::lock_guard<std::mutex> lock(feedback_mutex);
-                     feedback.push_back(fb->progress);
-                   });
-  ASSERT_TRUE(client_.waitForResult(ros::Duration(90.0)));
-  ASSERT_EQ(client_.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
-      << client_.getResult()->error;
-  const auto result = client_.getResult();
+  ASSERT_EQ(client_.run(goal, 90.0), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_.result()->error;
+  const auto result = client_.result();
   EXPECT_TRUE(result->success);
   EXPECT_EQ(result->episodes_recorded, 2u);
   ASSERT_EQ(result->bags.size(), 2u);
   for (const auto& bag : result->bags) EXPECT_TRUE(fs::exists(bag)) << bag;
-  const auto last_feedback = [&] {
-    std::lock_guard<std::mutex> lock(feedback_mutex);
-    return feedback.empty() ? ftncfm_msgs::Progress() : feedback.back();
-  };
-  const ros::Time until = ros::Time::now() + ros::Duration(10.0);
-  while (last_feedback().done < 2u && ros::Time::now() < until) ros::Duration(0.05).sleep();
-  const ftncfm_msgs::Progress final_feedback = last_feedback();
+  // Feedback arrives on its own topic, so it may trail the result.
+  EXPECT_TRUE(client_.waitForFeedback(
+      [](const auto& f) { return !f.empty() && f.back().progress.done >= 2u; }, 10.0));
+  const auto all_feedback = client_.feedback();
+  ASSERT_FALSE(all_feedback.empty());
+  const ftncfm_msgs::Progress final_feedback = all_feedback.back().progress;
   EXPECT_EQ(final_feedback.stage, "record");
   EXPECT_EQ(final_feedback.total, 2u);
   EXPECT_EQ(final_feedback.done, 2u);
   EXPECT_TRUE(waitForStatus(ftncfm_msgs::PipelineStatus::SUCCEEDED, 5.0));
-  EXPECT_FLOAT_EQ(last_status_.fraction_done, 1.0f);
+  EXPECT_FLOAT_EQ(lastStatus().fraction_done, 1.0f);
   EXPECT_GT(frames_.load(), 0);
   EXPECT_EQ(frame_width_.load(), 48u);
 }
@@ -114,17 +112,13 @@ TEST_F(RecordDemosNodeTest, CancelStopsTheJobAndLeavesNoPartialBag) {
   goal.episodes_per_task = 50;  // far more than the test waits for
   goal.seed = 100;
   goal.output_dir = dir_.string();
-  std::atomic<bool> got_feedback{false};
-  client_.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                   [&](const ftncfm_msgs::RecordDemosFeedbackConstPtr&) { got_feedback = true; });
-  const ros::Time until = ros::Time::now() + ros::Duration(60.0);
-  while (!got_feedback && ros::Time::now() < until) ros::Duration(0.05).sleep();
-  ASSERT_TRUE(got_feedback);
-  client_.cancelGoal();
-  ASSERT_TRUE(client_.waitForResult(ros::Duration(30.0)));
-  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::PREEMPTED);
-  EXPECT_FALSE(client_.getResult()->success);
-  EXPECT_EQ(client_.getResult()->error, "cancelled");
+  client_.send(goal);
+  ASSERT_TRUE(client_.waitForFeedback(1, 60.0));
+  client_.client().cancelGoal();
+  ASSERT_TRUE(client_.wait(30.0));
+  EXPECT_EQ(client_.state(), actionlib::SimpleClientGoalState::PREEMPTED);
+  EXPECT_FALSE(client_.result()->success);
+  EXPECT_EQ(client_.result()->error, "cancelled");
   EXPECT_TRUE(waitForStatus(ftncfm_msgs::PipelineStatus::CANCELLED, 5.0));
   for (const auto& entry : fs::directory_iterator(dir_)) {
     EXPECT_EQ(entry.path().extension(), ".bag") << entry.path();
@@ -136,13 +130,11 @@ TEST_F(RecordDemosNodeTest, BadGoalIsAbortedWithAClearError) {
   goal.tasks = {"no_such_task"};
   goal.episodes_per_task = 1;
   goal.output_dir = dir_.string();
-  client_.sendGoal(goal);
-  ASSERT_TRUE(client_.waitForResult(ros::Duration(10.0)));
-  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::ABORTED);
-  EXPECT_NE(client_.getResult()->error.find("no_such_task"), std::string::npos)
-      << client_.getResult()->error;
+  EXPECT_EQ(client_.run(goal, 10.0), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_NE(client_.result()->error.find("no_such_task"), std::string::npos)
+      << client_.result()->error;
   EXPECT_TRUE(waitForStatus(ftncfm_msgs::PipelineStatus::FAILED, 5.0));
-  EXPECT_NE(last_status_.message.find("no_such_task"), std::string::npos);
+  EXPECT_NE(lastStatus().message.find("no_such_task"), std::string::npos);
 }
 
 }  // namespace

@@ -2,11 +2,12 @@
 // image sizes, and a scene rebuilt from a bag alone re-renders the recorded frames.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 
 #include "bag_reader.h"
+#include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_sim/demo_recorder.h"
 #include "ftncfm_sim/sim_env.h"
 #include "ftncfm_sim/task_registry.h"
@@ -19,15 +20,6 @@ namespace fs = std::filesystem;
 
 class RecorderTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ftncfm_recorder_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   static DemoRecorderParams params(const std::string& compression, const std::string& format) {
     DemoRecorderParams p;
     p.render.width = 64;
@@ -37,7 +29,8 @@ class RecorderTest : public ::testing::Test {
     return p;
   }
 
-  fs::path dir_;
+  test::TempDir tmp_{"recorder", test::TempDir::kPerTest};
+  fs::path dir_ = tmp_.path();
 };
 
 TEST_F(RecorderTest, RawLz4BagReadsBackWithDocumentedTopics) {
@@ -95,8 +88,8 @@ double commandTrackingError(const RecordedBag& bag) {
   size_t terms = 0;
   for (size_t t = 0; t + 1 < bag.joints.size(); ++t) {
     for (size_t i = 0; i < 3; ++i) {
-      const double executed = (bag.joints[t + 1].position[i] - bag.joints[t].position[i]) /
-                              kControlPeriod;
+      const double executed =
+          (bag.joints[t + 1].position[i] - bag.joints[t].position[i]) / kControlPeriod;
       error += std::abs(executed - bag.actions[t].axes[i]);
       ++terms;
     }

@@ -9,6 +9,7 @@
 #include "ftncfm_sim/model_loader.h"
 #include "ftncfm_sim/mujoco_errors.h"
 #include "ftncfm_sim/scene_edit.h"
+#include "ftncfm_sim/seeded_random.h"
 #include "ftncfm_sim/task_registry.h"
 
 using namespace ftncfm::sim;
@@ -126,4 +127,14 @@ TEST(Mjcf, MujocoErrorsBecomeExceptions) {
   installMujocoErrorHandlers();
   // mju_error_i runs inside MuJoCo and ends in mju_user_error.
   EXPECT_THROW(mju_error_i("test error %d", 7), MujocoError);
+}
+
+// Every recorded scene layout comes from these streams: they keep FNV-1a's legacy basis
+// (ftncfm_core/checksum.h), and the first draws are pinned to the values the recorded bags were
+// made with.
+TEST(SeededRandom, LabelledStreamsArePinned) {
+  SeededRandom layout(7, "layout");
+  EXPECT_EQ(layout.next(), 0x755f03ab5e7e1d2cull);
+  EXPECT_EQ(layout.next(), 0x8379259cc54e7a17ull);
+  EXPECT_EQ(layout.next(), 0xf9be49aafb3e8822ull);
 }

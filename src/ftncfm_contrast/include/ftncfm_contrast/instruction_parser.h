@@ -1,5 +1,5 @@
 // A rule-based parser of manipulation instructions ("Could you place the small red block to the
-// left of the plate?"), driven by a Lexicon. See README_parsing.md for the grammar.
+// left of the plate?"), driven by a Lexicon. See docs/parsing.md for the grammar.
 #pragma once
 
 #include <cstddef>

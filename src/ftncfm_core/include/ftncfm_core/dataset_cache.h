@@ -1,9 +1,9 @@
 // A binary cache of an ingested Dataset, so later stages do not re-read the bags.
 //
 // Layout (all integers little-endian, see docs/ingest.md):
-//   "FTNCFMDS" | u32 format version | u32 reserved (0) | u64 payload bytes | u64 FNV-1a 64 of
-//   payload payload = header (counts, names, control rate, scene specs, split) then the samples,
-//   images raw.
+//   "FTNCFMDS" | u32 format version | u32 reserved (0) | u64 payload bytes | u64 FNV-1a 64
+//   (standard basis, checksum.h) of the payload | payload = header (counts, names, control rate,
+//   scene specs, split) then the samples, images raw.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +13,9 @@
 
 namespace ftncfm {
 
-constexpr uint32_t kDatasetCacheVersion = 1;
+// 2: the checksum uses FNV-1a's standard offset basis (version 1 used the legacy one), so every
+// data set id changed; version-1 caches are refused and re-ingested.
+constexpr uint32_t kDatasetCacheVersion = 2;
 
 // What the fixed-size prefix of a cache file says; read without loading the samples.
 struct DatasetCacheInfo {

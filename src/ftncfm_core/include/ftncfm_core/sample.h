@@ -1,4 +1,5 @@
-// The sample schema every stage shares: d = (V, L, S, A) with a stable id (SPEC, Data).
+// The sample schema every stage shares: d = (V, L, S, A) with a stable id (docs/algorithm.md,
+// Data).
 #pragma once
 
 #include <cstdint>
@@ -9,11 +10,11 @@ namespace ftncfm {
 
 // Stable identity of a sample from ingest to coreset.
 struct SampleId {
-  std::string bag;        // bag file basename; "synthetic" for coreset samples
-  uint32_t episode = 0;   // episode index within the bag
-  uint32_t step = 0;      // action step within the episode
+  std::string bag;       // bag file basename; "synthetic" for coreset samples
+  uint32_t episode = 0;  // episode index within the bag
+  uint32_t step = 0;     // action step within the episode
 
-  std::string str() const;                       // "bag/episode/step"
+  std::string str() const;                         // "bag/episode/step"
   static SampleId parse(const std::string& text);  // inverse of str(); throws on bad input
   bool operator==(const SampleId& o) const {
     return bag == o.bag && episode == o.episode && step == o.step;
@@ -21,7 +22,8 @@ struct SampleId {
   bool operator<(const SampleId& o) const;
 };
 
-// An 8-bit RGB image, rows top to bottom, pixels interleaved (the layout of sensor_msgs/Image rgb8).
+// An 8-bit RGB image, rows top to bottom, pixels interleaved (the layout of sensor_msgs/Image
+// rgb8).
 struct Image {
   int width = 0;
   int height = 0;
@@ -44,10 +46,10 @@ struct Observation {
 // One demonstration step.
 struct Sample {
   SampleId id;
-  std::string task;            // task class (instruction template)
+  std::string task;  // task class (instruction template)
   Observation obs;
-  std::vector<float> action;   // commanded action A at this step
-  bool rebuildable = false;    // the episode's scene spec is known, so the simulator can rebuild it
+  std::vector<float> action;  // commanded action A at this step
+  bool rebuildable = false;   // the episode's scene spec is known, so the simulator can rebuild it
 };
 
 }  // namespace ftncfm

@@ -7,10 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace ftncfm {
+#include "ftncfm_core/checksum.h"  // fileChecksum names every blob
 
-// FNV-1a 64 of the file's bytes as 16 lowercase hex digits; throws naming the file.
-std::string fileChecksum(const std::string& path);
+namespace ftncfm::influence {
 
 // Bytes [offset, offset + max_bytes) of a file (fewer at its end); throws naming the file.
 std::vector<uint8_t> readFilePiece(const std::string& path, uint64_t offset, uint32_t max_bytes,
@@ -35,4 +34,4 @@ class BlobCache {
   std::string dir_;
 };
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

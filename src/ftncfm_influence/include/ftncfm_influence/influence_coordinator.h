@@ -21,7 +21,7 @@
 #include "ftncfm_influence/influence_job.h"
 #include "ftncfm_ros/job_action_server.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
 
 struct InfluenceCoordinatorParams {
   InfluenceJobParams defaults;      // LiSSA, chunking, elites, heartbeat timeout (goal 0 = these)
@@ -68,4 +68,4 @@ class InfluenceCoordinator {
   ftncfm_ros::JobActionServer<ftncfm_msgs::ScoreInfluenceAction> server_;
 };
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

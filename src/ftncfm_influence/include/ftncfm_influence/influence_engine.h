@@ -12,22 +12,9 @@
 #include <vector>
 
 #include "ftncfm_core/dataset.h"
+#include "ftncfm_influence/lissa_params.h"
 
-namespace ftncfm {
-
-// The LiSSA parameters (lissa.h, docs/influence.md) as plain data.
-struct LissaSettings {
-  int64_t depth = 50;           // J
-  double damping = 0.01;        // d; effective damping is d * scale
-  int64_t minibatch_size = 32;  // samples per Hessian minibatch
-  int64_t repeats = 1;          // R
-  double scale = 0.0;           // s; 0 = auto (scale_margin * lambda_max)
-  double scale_margin = 1.5;
-  int64_t power_iterations = 20;
-  int64_t power_batch_size = 256;
-  std::string hessian = "gauss_newton";  // or "exact"
-  uint64_t seed = 0;                     // task t uses seed + t
-};
+namespace ftncfm::influence {
 
 // s_val of one task with the LiSSA diagnostics.
 struct TaskSolution {
@@ -58,7 +45,7 @@ class InfluenceEngine {
   // s_val = (H + d s I)^-1 g_val, H the Hessian of the training objective (all training samples),
   // g_val the mean loss gradient of `validation` (data set indices).
   TaskSolution solveTask(const std::string& task, const std::vector<size_t>& validation,
-                         const LissaSettings& settings, uint64_t seed) const;
+                         const LissaParams& settings, uint64_t seed) const;
 
   // Called after every chunk with (chunks done, chunks total); may throw to stop (cancel).
   using ChunkCallback = std::function<void(size_t, size_t)>;
@@ -73,4 +60,4 @@ class InfluenceEngine {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

@@ -16,13 +16,13 @@
 #include "ftncfm_influence/influence_results.h"
 #include "ftncfm_influence/influence_scheduler.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
 
 struct InfluenceJobParams {
   std::string dataset_path;
   std::string model_path;
   std::vector<std::string> tasks;  // [] = every task of the data set
-  LissaSettings lissa;
+  LissaParams lissa;
   uint32_t chunk_size = 256;       // samples per batched directional derivative
   uint32_t chunks_per_shard = 4;   // shard size in chunks (the unit of work a worker takes)
   double elite_fraction = 0.05;    // top fraction per task, at least one
@@ -97,4 +97,4 @@ class InfluenceScoringJob {
   size_t samples_scored_ = 0;
 };
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

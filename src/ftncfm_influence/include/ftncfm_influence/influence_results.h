@@ -9,7 +9,7 @@
 #include "ftncfm_core/sample.h"
 #include "ftncfm_influence/influence_engine.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
 
 // Stage 1 fills id, task, base_score, elite, refined_weight (= base_score until Stage 2 refines
 // the elites) and worker_id; the Stage 2 and weighting fields stay 0 / "".
@@ -47,7 +47,7 @@ struct InfluenceResults {
   uint32_t chunk_size = 0;
   uint32_t chunks_per_shard = 0;
   double elite_fraction = 0.0;
-  LissaSettings lissa;
+  LissaParams lissa;
   double seconds = 0.0;
 };
 
@@ -57,4 +57,4 @@ void writeInfluenceResults(const InfluenceResults& results, const std::string& p
 // Throws std::runtime_error naming the file and the missing field.
 InfluenceResults readInfluenceResults(const std::string& path);
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

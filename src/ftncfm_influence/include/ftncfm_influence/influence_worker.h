@@ -15,7 +15,7 @@
 #include "ftncfm_influence/influence_blob.h"
 #include "ftncfm_influence/influence_engine.h"
 
-namespace ftncfm {
+namespace ftncfm::influence {
 
 struct InfluenceWorkerParams {
   std::string worker_id;                               // default: the node's name
@@ -61,4 +61,4 @@ class InfluenceWorker {
   uint32_t chunks_total_ = 0;
 };
 
-}  // namespace ftncfm
+}  // namespace ftncfm::influence

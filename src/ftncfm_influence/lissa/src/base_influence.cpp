@@ -7,18 +7,18 @@
 
 namespace ftncfm::influence {
 
-LissaResult task_inverse_hvp(const RegressionProblem& problem,
-                             const std::vector<int64_t>& train_indices,
-                             const std::vector<int64_t>& validation_indices,
-                             const LissaParams& params) {
-  auto g_val = mean_loss_gradient(problem, validation_indices);
-  return lissa_inverse_hvp(problem, g_val, train_indices, params);
+LissaResult taskInverseHvp(const RegressionProblem& problem,
+                           const std::vector<int64_t>& train_indices,
+                           const std::vector<int64_t>& validation_indices,
+                           const LissaParams& params) {
+  auto g_val = meanLossGradient(problem, validation_indices);
+  return lissaInverseHvp(problem, g_val, train_indices, params);
 }
 
-std::vector<TaskInfluence> compute_base_influence(const RegressionProblem& problem,
-                                                  const std::vector<int64_t>& train_indices,
-                                                  const std::vector<TaskSamples>& tasks,
-                                                  const BaseInfluenceParams& params) {
+std::vector<TaskInfluence> computeBaseInfluence(const RegressionProblem& problem,
+                                                const std::vector<int64_t>& train_indices,
+                                                const std::vector<TaskSamples>& tasks,
+                                                const BaseInfluenceParams& params) {
   std::vector<TaskInfluence> out;
   for (size_t t = 0; t < tasks.size(); ++t) {
     const auto& task = tasks[t];
@@ -30,12 +30,12 @@ std::vector<TaskInfluence> compute_base_influence(const RegressionProblem& probl
     result.task = task.task;
     auto lissa = params.lissa;
     lissa.seed = params.lissa.seed + t;
-    result.lissa = task_inverse_hvp(problem, train_indices, task.validation, lissa);
+    result.lissa = taskInverseHvp(problem, train_indices, task.validation, lissa);
     result.s_val = result.lissa.solution;
-    result.scores = directional_derivatives(problem, result.s_val, task.scored, params.scoring);
+    result.scores = directionalDerivatives(problem, result.s_val, task.scored, params.scoring);
     if (!task.scored.empty()) {
       const std::vector<int64_t> one_task(task.scored.size(), 0);
-      for (auto pos : select_elites(result.scores, one_task, params.elite_fraction)) {
+      for (auto pos : selectElites(result.scores, one_task, params.elite_fraction)) {
         result.elites.push_back(task.scored[static_cast<size_t>(pos)]);
       }
     }

@@ -7,8 +7,8 @@
 
 namespace ftncfm::influence {
 
-std::vector<int64_t> select_elites(const std::vector<double>& scores,
-                                   const std::vector<int64_t>& task_of_sample, double fraction) {
+std::vector<int64_t> selectElites(const std::vector<double>& scores,
+                                  const std::vector<int64_t>& task_of_sample, double fraction) {
   if (scores.size() != task_of_sample.size()) {
     throw std::invalid_argument("select_elites: scores and task_of_sample differ in size");
   }

@@ -12,14 +12,14 @@ namespace ftncfm::influence {
 namespace {
 
 // Undefined gradients (parameters the outputs do not reach) become zeros.
-at::Tensor flat_gradient(std::vector<at::Tensor> grads, const std::vector<at::Tensor>& params) {
+at::Tensor flatGradient(std::vector<at::Tensor> grads, const std::vector<at::Tensor>& params) {
   for (size_t i = 0; i < grads.size(); ++i) {
     if (!grads[i].defined()) grads[i] = at::zeros_like(params[i]);
   }
   return flatten(grads);
 }
 
-at::Tensor random_unit_vector(int64_t n, uint64_t seed, const at::TensorOptions& options) {
+at::Tensor randomUnitVector(int64_t n, uint64_t seed, const at::TensorOptions& options) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<double> values(static_cast<size_t>(n));
@@ -30,19 +30,8 @@ at::Tensor random_unit_vector(int64_t n, uint64_t seed, const at::TensorOptions&
 
 }  // namespace
 
-const char* to_string(HessianKind kind) {
-  return kind == HessianKind::kExact ? "exact" : "gauss_newton";
-}
-
-HessianKind hessian_kind_from_string(const char* name) {
-  const std::string s(name);
-  if (s == "gauss_newton") return HessianKind::kGaussNewton;
-  if (s == "exact") return HessianKind::kExact;
-  throw std::invalid_argument("hessian kind '" + s + "': expected gauss_newton or exact");
-}
-
-at::Tensor output_jacobian_vector_product(const RegressionProblem& problem,
-                                          const at::Tensor& outputs, const at::Tensor& v) {
+at::Tensor outputJacobianVectorProduct(const RegressionProblem& problem, const at::Tensor& outputs,
+                                       const at::Tensor& v) {
   // J^T w is linear in the dummy cotangent w, so differentiating <J^T w, v> by w gives J v.
   auto w = at::zeros_like(outputs).requires_grad_(true);
   auto vjp = torch::autograd::grad({outputs}, problem.params, {w}, /*retain_graph=*/true,
@@ -57,16 +46,16 @@ at::Tensor output_jacobian_vector_product(const RegressionProblem& problem,
   return jv.defined() ? jv.detach() : at::zeros_like(outputs);
 }
 
-at::Tensor hessian_vector_product(const RegressionProblem& problem, const at::Tensor& idx,
-                                  const at::Tensor& v, HessianKind kind) {
+at::Tensor hessianVectorProduct(const RegressionProblem& problem, const at::Tensor& idx,
+                                const at::Tensor& v, HessianKind kind) {
   auto outputs = problem.predict(idx);
   auto targets = problem.target(idx).to(outputs.scalar_type());
   at::Tensor hv;
   if (kind == HessianKind::kGaussNewton) {
     // Loss (1/(B k)) sum ||f - y||^2 has output Hessian 2/(B k) I: H_GN v = J^T (2/(B k)) J v.
-    auto jv = output_jacobian_vector_product(problem, outputs, v);
+    auto jv = outputJacobianVectorProduct(problem, outputs, v);
     const double factor = 2.0 / static_cast<double>(outputs.numel());
-    hv = flat_gradient(
+    hv = flatGradient(
         torch::autograd::grad({outputs}, problem.params, {jv * factor}, false, false, true),
         problem.params);
   } else {
@@ -78,8 +67,8 @@ at::Tensor hessian_vector_product(const RegressionProblem& problem, const at::Te
       if (grads[i].defined()) inner = inner + (grads[i] * v_parts[i]).sum();
     }
     if (inner.requires_grad()) {
-      hv = flat_gradient(torch::autograd::grad({inner}, problem.params, {}, false, false, true),
-                         problem.params);
+      hv = flatGradient(torch::autograd::grad({inner}, problem.params, {}, false, false, true),
+                        problem.params);
     } else {
       hv = at::zeros_like(v);  // loss linear in theta: zero Hessian
     }
@@ -89,16 +78,16 @@ at::Tensor hessian_vector_product(const RegressionProblem& problem, const at::Te
   return hv;
 }
 
-PowerIterationResult power_iteration(const RegressionProblem& problem, const at::Tensor& idx,
-                                     HessianKind kind, int64_t max_iterations, uint64_t seed,
-                                     double shift, double tolerance) {
+PowerIterationResult powerIteration(const RegressionProblem& problem, const at::Tensor& idx,
+                                    HessianKind kind, int64_t max_iterations, uint64_t seed,
+                                    double shift, double tolerance) {
   if (max_iterations <= 0)
     throw std::invalid_argument("power_iteration: max_iterations must be > 0");
   PowerIterationResult result;
-  auto v = random_unit_vector(parameter_count(problem), seed, problem.params[0].options());
+  auto v = randomUnitVector(parameterCount(problem), seed, problem.params[0].options());
   double previous = 0.0;
   for (int64_t it = 1; it <= max_iterations; ++it) {
-    auto w = hessian_vector_product(problem, idx, v, kind) - shift * v;
+    auto w = hessianVectorProduct(problem, idx, v, kind) - shift * v;
     const double rayleigh = at::dot(v, w).item<double>();
     const double norm = w.norm().item<double>();
     if (!std::isfinite(rayleigh) || !std::isfinite(norm)) {
@@ -122,18 +111,18 @@ PowerIterationResult power_iteration(const RegressionProblem& problem, const at:
   return result;
 }
 
-SpectrumEstimate estimate_spectrum(const RegressionProblem& problem, const at::Tensor& idx,
-                                   HessianKind kind, int64_t max_iterations, uint64_t seed) {
+SpectrumEstimate estimateSpectrum(const RegressionProblem& problem, const at::Tensor& idx,
+                                  HessianKind kind, int64_t max_iterations, uint64_t seed) {
   if (max_iterations <= 0)
     throw std::invalid_argument("estimate_spectrum: max_iterations must be > 0");
   const auto float_options = problem.params[0].options();
-  const int64_t steps = std::min(max_iterations, parameter_count(problem));
+  const int64_t steps = std::min(max_iterations, parameterCount(problem));
   // Lanczos with full reorthogonalization, basis kept in double.
   std::vector<at::Tensor> basis;
   std::vector<double> alpha, beta;
-  auto q = random_unit_vector(parameter_count(problem), seed, float_options).to(at::kDouble);
+  auto q = randomUnitVector(parameterCount(problem), seed, float_options).to(at::kDouble);
   for (int64_t j = 0; j < steps; ++j) {
-    auto w = hessian_vector_product(problem, idx, q.to(float_options), kind).to(at::kDouble);
+    auto w = hessianVectorProduct(problem, idx, q.to(float_options), kind).to(at::kDouble);
     const double a = at::dot(w, q).item<double>();
     if (!std::isfinite(a) || !at::isfinite(w).all().item<bool>()) {
       throw NonFiniteError(

@@ -8,26 +8,26 @@
 
 namespace ftncfm::influence {
 
-std::vector<double> directional_derivatives(const RegressionProblem& problem,
-                                            const at::Tensor& direction,
-                                            const std::vector<int64_t>& indices,
-                                            const ScoringOptions& options) {
-  validate_problem(problem);
+std::vector<double> directionalDerivatives(const RegressionProblem& problem,
+                                           const at::Tensor& direction,
+                                           const std::vector<int64_t>& indices,
+                                           const ScoringOptions& options) {
+  validateProblem(problem);
   if (options.chunk_size <= 0) throw std::invalid_argument("ScoringOptions.chunk_size must be > 0");
   if (!direction.defined() || direction.dim() != 1 ||
-      direction.numel() != parameter_count(problem)) {
+      direction.numel() != parameterCount(problem)) {
     throw std::invalid_argument("directional_derivatives: direction must be a flat vector of " +
-                                std::to_string(parameter_count(problem)) + " entries");
+                                std::to_string(parameterCount(problem)) + " entries");
   }
   std::vector<double> scores;
   scores.reserve(indices.size());
   const auto n = static_cast<int64_t>(indices.size());
   for (int64_t begin = 0; begin < n; begin += options.chunk_size) {
     const int64_t end = std::min(n, begin + options.chunk_size);
-    auto idx = index_tensor(std::vector<int64_t>(indices.begin() + begin, indices.begin() + end));
+    auto idx = indexTensor(std::vector<int64_t>(indices.begin() + begin, indices.begin() + end));
     auto outputs = problem.predict(idx);
     auto residual = (outputs.detach() - problem.target(idx).to(outputs.scalar_type()));
-    auto jv = output_jacobian_vector_product(problem, outputs, direction);
+    auto jv = outputJacobianVectorProduct(problem, outputs, direction);
     // dL_i = (2/k) (f_i - y_i)^T (J_i u): a per-row reduction, independent of the other rows.
     auto chunk = ((residual * jv).sum(1) * (2.0 / static_cast<double>(outputs.size(1))))
                      .to(at::kDouble)
@@ -38,15 +38,15 @@ std::vector<double> directional_derivatives(const RegressionProblem& problem,
   return scores;
 }
 
-std::vector<double> gradient_dot_products(const RegressionProblem& problem,
-                                          const std::vector<int64_t>& test_indices,
-                                          const std::vector<int64_t>& sample_indices,
-                                          const ScoringOptions& options) {
-  auto g_test = mean_loss_gradient(problem, test_indices, options.chunk_size);
-  return directional_derivatives(problem, g_test, sample_indices, options);
+std::vector<double> gradientDotProducts(const RegressionProblem& problem,
+                                        const std::vector<int64_t>& test_indices,
+                                        const std::vector<int64_t>& sample_indices,
+                                        const ScoringOptions& options) {
+  auto g_test = meanLossGradient(problem, test_indices, options.chunk_size);
+  return directionalDerivatives(problem, g_test, sample_indices, options);
 }
 
-std::vector<Shard> plan_shards(int64_t n, int64_t n_shards, int64_t chunk_size) {
+std::vector<Shard> planShards(int64_t n, int64_t n_shards, int64_t chunk_size) {
   if (n < 0 || n_shards <= 0 || chunk_size <= 0) {
     throw std::invalid_argument("plan_shards: need n >= 0, n_shards > 0, chunk_size > 0");
   }

@@ -16,7 +16,7 @@ namespace {
 constexpr double kRoundoffFloor = 1e3;                        // x machine epsilon x ||h_j||
 constexpr uint64_t kPowerSeedOffset = 0x9E3779B97F4A7C15ULL;  // decorrelates the two seed uses
 
-void check_params(const LissaParams& p) {
+void checkParams(const LissaParams& p) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("LissaParams." + what); };
   if (p.depth <= 0) fail("depth must be > 0");
   if (!(p.damping >= 0.0 && p.damping < 1.0)) fail("damping must be in [0, 1)");
@@ -45,7 +45,7 @@ std::vector<int64_t> draw_minibatch(std::vector<int64_t>& pool, int64_t k, std::
 
 std::vector<int64_t> training_pool(const RegressionProblem& problem,
                                    const std::vector<int64_t>& train_indices) {
-  auto pool = train_indices.empty() ? all_indices(problem.size) : train_indices;
+  auto pool = train_indices.empty() ? allIndices(problem.size) : train_indices;
   for (auto i : pool) {
     if (i < 0 || i >= problem.size) {
       throw std::invalid_argument("lissa: train index " + std::to_string(i) + " outside [0, " +
@@ -64,11 +64,11 @@ std::string describe(const LissaResult& r) {
 
 }  // namespace
 
-LissaResult resolve_lissa_scale(const RegressionProblem& problem,
-                                const std::vector<int64_t>& train_indices,
-                                const LissaParams& params) {
-  validate_problem(problem);
-  check_params(params);
+LissaResult resolveLissaScale(const RegressionProblem& problem,
+                              const std::vector<int64_t>& train_indices,
+                              const LissaParams& params) {
+  validateProblem(problem);
+  checkParams(params);
   LissaResult r;
   r.lambda_max = r.lambda_min = std::numeric_limits<double>::quiet_NaN();
   r.damping = params.damping;
@@ -78,22 +78,22 @@ LissaResult resolve_lissa_scale(const RegressionProblem& problem,
   if (need_max || need_min) {
     auto pool = training_pool(problem, train_indices);
     std::mt19937_64 rng(params.seed ^ kPowerSeedOffset);
-    auto probe = index_tensor(draw_minibatch(pool, params.power_batch_size, rng));
+    auto probe = indexTensor(draw_minibatch(pool, params.power_batch_size, rng));
     const uint64_t seed = params.seed ^ kPowerSeedOffset;
     if (exact) {
       auto spectrum =
-          estimate_spectrum(problem, probe, params.hessian, params.power_iterations, seed);
+          estimateSpectrum(problem, probe, params.hessian, params.power_iterations, seed);
       r.lambda_max = spectrum.lambda_max;
       r.lambda_min = spectrum.lambda_min;
     } else {
       r.lambda_max =
-          power_iteration(problem, probe, params.hessian, params.power_iterations, seed).eigenvalue;
+          powerIteration(problem, probe, params.hessian, params.power_iterations, seed).eigenvalue;
     }
   }
   if (need_max) {
     if (!(r.lambda_max > 0.0)) {
       throw std::invalid_argument(
-          "lissa: estimated lambda_max(H) = " + std::to_string(r.lambda_max) +
+          "lissa: estimated lambdaMax(H) = " + std::to_string(r.lambda_max) +
           " is not positive: the Hessian vanishes on the probe batch; give "
           "LissaParams.scale explicitly");
     }
@@ -119,14 +119,13 @@ LissaResult resolve_lissa_scale(const RegressionProblem& problem,
   return r;
 }
 
-LissaResult lissa_inverse_hvp(const RegressionProblem& problem, const at::Tensor& v,
-                              const std::vector<int64_t>& train_indices,
-                              const LissaParams& params) {
+LissaResult lissaInverseHvp(const RegressionProblem& problem, const at::Tensor& v,
+                            const std::vector<int64_t>& train_indices, const LissaParams& params) {
   const auto start = std::chrono::steady_clock::now();
-  validate_problem(problem);
-  if (!v.defined() || v.dim() != 1 || v.numel() != parameter_count(problem)) {
+  validateProblem(problem);
+  if (!v.defined() || v.dim() != 1 || v.numel() != parameterCount(problem)) {
     throw std::invalid_argument("lissa: v must be a flat vector of " +
-                                std::to_string(parameter_count(problem)) + " entries");
+                                std::to_string(parameterCount(problem)) + " entries");
   }
   if (!at::isfinite(v).all().item<bool>()) {
     throw NonFiniteError(
@@ -134,7 +133,7 @@ LissaResult lissa_inverse_hvp(const RegressionProblem& problem, const at::Tensor
         "targets "
         "of the validation samples");
   }
-  LissaResult r = resolve_lissa_scale(problem, train_indices, params);
+  LissaResult r = resolveLissaScale(problem, train_indices, params);
   auto pool = training_pool(problem, train_indices);
   std::mt19937_64 rng(params.seed);
   const auto vd = v.detach();
@@ -148,10 +147,9 @@ LissaResult lissa_inverse_hvp(const RegressionProblem& problem, const at::Tensor
     double running_min = std::numeric_limits<double>::infinity();
     int64_t growing = 0;
     for (int64_t j = 1; j <= params.depth; ++j) {
-      auto batch = index_tensor(draw_minibatch(pool, params.minibatch_size, rng));
+      auto batch = indexTensor(draw_minibatch(pool, params.minibatch_size, rng));
       // Every product is detached: no graph survives a step.
-      auto next =
-          vd + keep * h - hessian_vector_product(problem, batch, h, params.hessian) / r.scale;
+      auto next = vd + keep * h - hessianVectorProduct(problem, batch, h, params.hessian) / r.scale;
       const double residual = (next - h).norm().item<double>();
       residuals.push_back(residual);
       if (!std::isfinite(residual) || !at::isfinite(next).all().item<bool>()) {

@@ -8,7 +8,7 @@
 namespace ftncfm::influence {
 namespace {
 
-void check_pair(const std::vector<double>& a, const std::vector<double>& b) {
+void checkPair(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size() || a.size() < 2) {
     throw std::invalid_argument("correlation: need two vectors of equal size >= 2");
   }
@@ -31,8 +31,8 @@ std::vector<double> ranks(const std::vector<double>& x) {
 
 }  // namespace
 
-double cosine_similarity(const std::vector<double>& a, const std::vector<double>& b) {
-  check_pair(a, b);
+double cosineSimilarity(const std::vector<double>& a, const std::vector<double>& b) {
+  checkPair(a, b);
   double ab = 0, aa = 0, bb = 0;
   for (size_t i = 0; i < a.size(); ++i) {
     ab += a[i] * b[i];
@@ -42,8 +42,8 @@ double cosine_similarity(const std::vector<double>& a, const std::vector<double>
   return ab / std::sqrt(aa * bb);
 }
 
-double pearson_correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  check_pair(a, b);
+double pearsonCorrelation(const std::vector<double>& a, const std::vector<double>& b) {
+  checkPair(a, b);
   const double n = static_cast<double>(a.size());
   const double ma = std::accumulate(a.begin(), a.end(), 0.0) / n;
   const double mb = std::accumulate(b.begin(), b.end(), 0.0) / n;
@@ -52,11 +52,11 @@ double pearson_correlation(const std::vector<double>& a, const std::vector<doubl
     ca[i] = a[i] - ma;
     cb[i] = b[i] - mb;
   }
-  return cosine_similarity(ca, cb);
+  return cosineSimilarity(ca, cb);
 }
 
-double spearman_correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  return pearson_correlation(ranks(a), ranks(b));
+double spearmanCorrelation(const std::vector<double>& a, const std::vector<double>& b) {
+  return pearsonCorrelation(ranks(a), ranks(b));
 }
 
 }  // namespace ftncfm::influence

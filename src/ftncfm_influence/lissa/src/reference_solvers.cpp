@@ -9,8 +9,8 @@
 namespace ftncfm::influence {
 namespace {
 
-at::Tensor flat_grad(const at::Tensor& output, const std::vector<at::Tensor>& params,
-                     bool create_graph) {
+at::Tensor flatGrad(const at::Tensor& output, const std::vector<at::Tensor>& params,
+                    bool create_graph) {
   auto grads = torch::autograd::grad({output}, params, {}, true, create_graph, true);
   for (size_t i = 0; i < grads.size(); ++i) {
     if (!grads[i].defined()) grads[i] = at::zeros_like(params[i]);
@@ -20,27 +20,27 @@ at::Tensor flat_grad(const at::Tensor& output, const std::vector<at::Tensor>& pa
 
 }  // namespace
 
-at::Tensor explicit_hessian(const RegressionProblem& problem, const std::vector<int64_t>& indices,
-                            HessianKind kind) {
-  validate_problem(problem);
-  const auto p = parameter_count(problem);
-  auto idx = index_tensor(indices);
+at::Tensor explicitHessian(const RegressionProblem& problem, const std::vector<int64_t>& indices,
+                           HessianKind kind) {
+  validateProblem(problem);
+  const auto p = parameterCount(problem);
+  auto idx = indexTensor(indices);
   auto outputs = problem.predict(idx);
   at::Tensor h;
   if (kind == HessianKind::kGaussNewton) {
     auto flat_outputs = outputs.reshape({-1});
     std::vector<at::Tensor> rows;
     for (int64_t r = 0; r < flat_outputs.numel(); ++r) {
-      rows.push_back(flat_grad(flat_outputs[r], problem.params, false).detach());
+      rows.push_back(flatGrad(flat_outputs[r], problem.params, false).detach());
     }
     auto jacobian = at::stack(rows).to(at::kDouble);
     h = jacobian.t().mm(jacobian) * (2.0 / static_cast<double>(flat_outputs.numel()));
   } else {
     auto loss = at::mse_loss(outputs, problem.target(idx).to(outputs.scalar_type()));
-    auto g = flat_grad(loss, problem.params, true);
+    auto g = flatGrad(loss, problem.params, true);
     std::vector<at::Tensor> rows;
     for (int64_t r = 0; r < p; ++r) {
-      rows.push_back(g[r].requires_grad() ? flat_grad(g[r], problem.params, false).detach()
+      rows.push_back(g[r].requires_grad() ? flatGrad(g[r], problem.params, false).detach()
                                           : at::zeros({p}, g.options()));
     }
     h = at::stack(rows).to(at::kDouble);
@@ -48,32 +48,32 @@ at::Tensor explicit_hessian(const RegressionProblem& problem, const std::vector<
   return h + problem.l2 * at::eye(p, at::kDouble);
 }
 
-at::Tensor per_sample_gradients(const RegressionProblem& problem,
-                                const std::vector<int64_t>& indices) {
+at::Tensor perSampleGradients(const RegressionProblem& problem,
+                              const std::vector<int64_t>& indices) {
   std::vector<at::Tensor> rows;
   for (auto i : indices) {
-    auto loss = mean_loss(problem, index_tensor({i}));
-    rows.push_back(flat_grad(loss, problem.params, false).detach());
+    auto loss = meanLoss(problem, indexTensor({i}));
+    rows.push_back(flatGrad(loss, problem.params, false).detach());
   }
   return at::stack(rows);
 }
 
-ConjugateGradientResult conjugate_gradient(const RegressionProblem& problem,
-                                           const std::vector<int64_t>& indices, const at::Tensor& b,
-                                           HessianKind kind, double damping, int64_t max_iterations,
-                                           double tolerance, int64_t chunk_size) {
+ConjugateGradientResult conjugateGradient(const RegressionProblem& problem,
+                                          const std::vector<int64_t>& indices, const at::Tensor& b,
+                                          HessianKind kind, double damping, int64_t max_iterations,
+                                          double tolerance, int64_t chunk_size) {
   const auto n = static_cast<int64_t>(indices.size());
   if (chunk_size <= 0 || chunk_size > n) chunk_size = n;
   std::vector<at::Tensor> chunks;
   for (int64_t begin = 0; begin < n; begin += chunk_size) {
     const auto end = std::min(n, begin + chunk_size);
     chunks.push_back(
-        index_tensor(std::vector<int64_t>(indices.begin() + begin, indices.begin() + end)));
+        indexTensor(std::vector<int64_t>(indices.begin() + begin, indices.begin() + end)));
   }
   auto apply = [&](const at::Tensor& x) {
     auto hx = at::zeros_like(x);
     for (const auto& idx : chunks) {
-      hx.add_(hessian_vector_product(problem, idx, x, kind),
+      hx.add_(hessianVectorProduct(problem, idx, x, kind),
               static_cast<double>(idx.size(0)) / static_cast<double>(n));
     }
     return hx + damping * x;

@@ -7,7 +7,7 @@
 
 namespace ftncfm::influence {
 
-void validate_problem(const RegressionProblem& problem) {
+void validateProblem(const RegressionProblem& problem) {
   if (problem.params.empty()) {
     throw std::invalid_argument("RegressionProblem.params is empty");
   }
@@ -28,7 +28,7 @@ void validate_problem(const RegressionProblem& problem) {
   if (!(problem.l2 >= 0.0)) throw std::invalid_argument("RegressionProblem.l2 must be >= 0");
 }
 
-int64_t parameter_count(const RegressionProblem& problem) {
+int64_t parameterCount(const RegressionProblem& problem) {
   int64_t n = 0;
   for (const auto& p : problem.params) n += p.numel();
   return n;
@@ -56,28 +56,28 @@ std::vector<at::Tensor> unflatten(const at::Tensor& flat, const std::vector<at::
   return out;
 }
 
-at::Tensor flat_parameters(const RegressionProblem& problem) {
+at::Tensor flatParameters(const RegressionProblem& problem) {
   at::NoGradGuard no_grad;
   return flatten(problem.params).clone();
 }
 
-void set_flat_parameters(RegressionProblem& problem, const at::Tensor& flat) {
+void setFlatParameters(RegressionProblem& problem, const at::Tensor& flat) {
   at::NoGradGuard no_grad;
   auto parts = unflatten(flat, problem.params);
   for (size_t i = 0; i < parts.size(); ++i) problem.params[i].copy_(parts[i]);
 }
 
-at::Tensor index_tensor(const std::vector<int64_t>& indices) {
+at::Tensor indexTensor(const std::vector<int64_t>& indices) {
   return at::tensor(indices, at::kLong);
 }
 
-std::vector<int64_t> all_indices(int64_t n) {
+std::vector<int64_t> allIndices(int64_t n) {
   std::vector<int64_t> idx(static_cast<size_t>(n));
   for (int64_t i = 0; i < n; ++i) idx[static_cast<size_t>(i)] = i;
   return idx;
 }
 
-at::Tensor mean_loss(const RegressionProblem& problem, const at::Tensor& idx) {
+at::Tensor meanLoss(const RegressionProblem& problem, const at::Tensor& idx) {
   auto outputs = problem.predict(idx);
   auto targets = problem.target(idx);
   if (outputs.sizes() != targets.sizes()) {
@@ -86,8 +86,8 @@ at::Tensor mean_loss(const RegressionProblem& problem, const at::Tensor& idx) {
   return at::mse_loss(outputs, targets.to(outputs.scalar_type()));
 }
 
-at::Tensor mean_loss_gradient(const RegressionProblem& problem, const std::vector<int64_t>& indices,
-                              int64_t chunk_size) {
+at::Tensor meanLossGradient(const RegressionProblem& problem, const std::vector<int64_t>& indices,
+                            int64_t chunk_size) {
   if (indices.empty()) throw std::invalid_argument("mean_loss_gradient: no indices");
   if (chunk_size <= 0) throw std::invalid_argument("mean_loss_gradient: chunk_size must be > 0");
   const auto n = static_cast<int64_t>(indices.size());
@@ -95,7 +95,7 @@ at::Tensor mean_loss_gradient(const RegressionProblem& problem, const std::vecto
   for (int64_t begin = 0; begin < n; begin += chunk_size) {
     const int64_t end = std::min(n, begin + chunk_size);
     std::vector<int64_t> chunk(indices.begin() + begin, indices.begin() + end);
-    auto loss = mean_loss(problem, index_tensor(chunk)) * (static_cast<double>(end - begin) / n);
+    auto loss = meanLoss(problem, indexTensor(chunk)) * (static_cast<double>(end - begin) / n);
     auto grads = torch::autograd::grad({loss}, problem.params, {}, false, false, true);
     for (size_t i = 0; i < grads.size(); ++i) {
       if (!grads[i].defined()) grads[i] = at::zeros_like(problem.params[i]);

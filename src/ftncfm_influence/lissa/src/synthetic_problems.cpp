@@ -17,7 +17,7 @@ at::Tensor randn(at::IntArrayRef sizes, at::Generator& gen) {
 }
 
 // Linear layers with fan-in scaled normal weights.
-std::vector<at::Tensor> mlp_weights(const std::vector<int64_t>& widths, at::Generator& gen) {
+std::vector<at::Tensor> mlpWeights(const std::vector<int64_t>& widths, at::Generator& gen) {
   std::vector<at::Tensor> params;
   for (size_t l = 0; l + 1 < widths.size(); ++l) {
     const double std = 1.0 / std::sqrt(static_cast<double>(widths[l]));
@@ -28,7 +28,7 @@ std::vector<at::Tensor> mlp_weights(const std::vector<int64_t>& widths, at::Gene
 }
 
 // params[first ..] as an MLP with tanh between layers.
-at::Tensor mlp_forward(const std::vector<at::Tensor>& params, size_t first, at::Tensor x) {
+at::Tensor mlpForward(const std::vector<at::Tensor>& params, size_t first, at::Tensor x) {
   for (size_t l = first; l < params.size(); l += 2) {
     x = at::linear(x, params[l], params[l + 1]);
     if (l + 2 < params.size()) x = at::tanh(x);
@@ -55,7 +55,7 @@ SyntheticProblem assemble(
   };
   s.problem.target = [targets](const at::Tensor& idx) { return targets.index_select(0, idx); };
   s.problem.size = inputs.size(0);
-  s.train = all_indices(n_train);
+  s.train = allIndices(n_train);
   for (int64_t i = n_train; i < s.problem.size; ++i) s.validation.push_back(i);
   s.description = std::move(description);
   return s;
@@ -63,7 +63,7 @@ SyntheticProblem assemble(
 
 }  // namespace
 
-SyntheticProblem make_mlp_problem(const MlpSpec& spec) {
+SyntheticProblem makeMlpProblem(const MlpSpec& spec) {
   at::NoGradGuard no_grad;
   auto gen = at::detail::createCPUGenerator(spec.seed);
   std::vector<int64_t> widths{spec.inputs};
@@ -71,17 +71,17 @@ SyntheticProblem make_mlp_problem(const MlpSpec& spec) {
   widths.push_back(spec.outputs);
   const int64_t n = spec.train_samples + spec.validation_samples;
   auto x = randn({n, spec.inputs}, gen);
-  auto teacher = mlp_weights(widths, gen);
+  auto teacher = mlpWeights(widths, gen);
   for (auto& w : teacher) w = w * 2.0;  // a teacher with curvature the student must learn
-  auto y = mlp_forward(teacher, 0, x) + randn({n, spec.outputs}, gen) * spec.noise;
+  auto y = mlpForward(teacher, 0, x) + randn({n, spec.outputs}, gen) * spec.noise;
   auto forward = [](const std::vector<at::Tensor>& p, const at::Tensor& in) {
-    return mlp_forward(p, 0, in);
+    return mlpForward(p, 0, in);
   };
-  return assemble(x, y, as_leaves(mlp_weights(widths, gen)), forward, spec.train_samples,
+  return assemble(x, y, as_leaves(mlpWeights(widths, gen)), forward, spec.train_samples,
                   "tanh MLP " + std::to_string(spec.inputs) + "-" + std::to_string(spec.outputs));
 }
 
-SyntheticProblem make_conv_mlp_problem(const ConvMlpSpec& spec) {
+SyntheticProblem makeConvMlpProblem(const ConvMlpSpec& spec) {
   at::NoGradGuard no_grad;
   auto gen = at::detail::createCPUGenerator(spec.seed);
   const int64_t n = spec.train_samples + spec.validation_samples;
@@ -90,13 +90,13 @@ SyntheticProblem make_conv_mlp_problem(const ConvMlpSpec& spec) {
   auto make_params = [&]() {
     std::vector<at::Tensor> p{randn({spec.channels, 1, 3, 3}, gen) / 3.0,
                               randn({spec.channels}, gen) * 0.1};
-    auto head = mlp_weights({spec.channels * side * side, spec.hidden, spec.outputs}, gen);
+    auto head = mlpWeights({spec.channels * side * side, spec.hidden, spec.outputs}, gen);
     p.insert(p.end(), head.begin(), head.end());
     return p;
   };
   auto forward = [](const std::vector<at::Tensor>& p, const at::Tensor& in) {
     auto h = at::tanh(at::conv2d(in, p[0], p[1])).flatten(1);
-    return mlp_forward(p, 2, h);
+    return mlpForward(p, 2, h);
   };
   auto teacher = make_params();
   for (auto& w : teacher) w = w * 2.0;
@@ -104,9 +104,9 @@ SyntheticProblem make_conv_mlp_problem(const ConvMlpSpec& spec) {
   return assemble(x, y, as_leaves(make_params()), forward, spec.train_samples, "conv+MLP");
 }
 
-at::Tensor ridge_solution(const SyntheticProblem& ridge, int64_t excluded, int64_t n_norm) {
-  auto x = ridge.inputs.index_select(0, index_tensor(ridge.train)).to(at::kDouble);
-  auto y = ridge.targets.index_select(0, index_tensor(ridge.train)).to(at::kDouble);
+at::Tensor ridgeSolution(const SyntheticProblem& ridge, int64_t excluded, int64_t n_norm) {
+  auto x = ridge.inputs.index_select(0, indexTensor(ridge.train)).to(at::kDouble);
+  auto y = ridge.targets.index_select(0, indexTensor(ridge.train)).to(at::kDouble);
   if (excluded >= 0) {
     auto keep = at::ones({x.size(0)}, at::kBool);
     keep[excluded] = false;
@@ -118,7 +118,7 @@ at::Tensor ridge_solution(const SyntheticProblem& ridge, int64_t excluded, int64
   return at::linalg_solve(a, c * x.t().mm(y)).t();  // [1, features]
 }
 
-SyntheticProblem make_ridge_problem(const RidgeSpec& spec) {
+SyntheticProblem makeRidgeProblem(const RidgeSpec& spec) {
   at::NoGradGuard no_grad;
   auto gen = at::detail::createCPUGenerator(spec.seed);
   const int64_t n = spec.train_samples + spec.validation_samples;
@@ -131,13 +131,13 @@ SyntheticProblem make_ridge_problem(const RidgeSpec& spec) {
   auto s = assemble(x, y, as_leaves({at::zeros({1, spec.features})}), forward, spec.train_samples,
                     "ridge regression");
   s.problem.l2 = spec.l2;
-  s.problem.params[0].copy_(ridge_solution(s, -1, spec.train_samples).to(at::kFloat));
+  s.problem.params[0].copy_(ridgeSolution(s, -1, spec.train_samples).to(at::kFloat));
   return s;
 }
 
-double train_adam(RegressionProblem& problem, const std::vector<int64_t>& train,
-                  const AdamSpec& spec) {
-  validate_problem(problem);
+double trainAdam(RegressionProblem& problem, const std::vector<int64_t>& train,
+                 const AdamSpec& spec) {
+  validateProblem(problem);
   if (train.empty() || spec.steps < 0 || spec.batch_size <= 0) {
     throw std::invalid_argument("train_adam: need training samples, steps >= 0, batch_size > 0");
   }
@@ -159,7 +159,7 @@ double train_adam(RegressionProblem& problem, const std::vector<int64_t>& train,
       }
       batch.push_back(order[cursor++]);
     }
-    auto loss = mean_loss(problem, index_tensor(batch));
+    auto loss = meanLoss(problem, indexTensor(batch));
     auto grads = torch::autograd::grad({loss}, problem.params, {}, false, false, true);
     at::NoGradGuard no_grad;
     const double c1 = 1.0 - std::pow(kBeta1, static_cast<double>(step));
@@ -173,7 +173,7 @@ double train_adam(RegressionProblem& problem, const std::vector<int64_t>& train,
     }
   }
   at::NoGradGuard no_grad;
-  return mean_loss(problem, index_tensor(train)).item<double>();
+  return meanLoss(problem, indexTensor(train)).item<double>();
 }
 
 }  // namespace ftncfm::influence

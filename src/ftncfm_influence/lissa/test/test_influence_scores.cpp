@@ -19,17 +19,17 @@ namespace {
 fi::SyntheticProblem trained(fi::SyntheticProblem s) {
   fi::AdamSpec adam;
   adam.steps = 300;
-  fi::train_adam(s.problem, s.train, adam);
+  fi::trainAdam(s.problem, s.train, adam);
   return s;
 }
 
-std::vector<double> explicit_dot(const fi::RegressionProblem& problem,
-                                 const std::vector<int64_t>& indices, const at::Tensor& u) {
-  auto d = fi::per_sample_gradients(problem, indices).to(at::kDouble).mv(u.to(at::kDouble));
+std::vector<double> explicitDot(const fi::RegressionProblem& problem,
+                                const std::vector<int64_t>& indices, const at::Tensor& u) {
+  auto d = fi::perSampleGradients(problem, indices).to(at::kDouble).mv(u.to(at::kDouble));
   return std::vector<double>(d.data_ptr<double>(), d.data_ptr<double>() + d.numel());
 }
 
-void expect_close(const std::vector<double>& a, const std::vector<double>& b, double tolerance) {
+void expectClose(const std::vector<double>& a, const std::vector<double>& b, double tolerance) {
   ASSERT_EQ(a.size(), b.size());
   double scale = 0.0;
   for (double x : b) scale = std::max(scale, std::abs(x));
@@ -39,25 +39,25 @@ void expect_close(const std::vector<double>& a, const std::vector<double>& b, do
 }  // namespace
 
 TEST(DirectionalDerivative, EqualsExplicitPerSampleGradientDots) {
-  for (const auto& s : {fi::make_mlp_problem({}), fi::make_conv_mlp_problem({})}) {
-    const auto u = at::randn({fi::parameter_count(s.problem)});
+  for (const auto& s : {fi::makeMlpProblem({}), fi::makeConvMlpProblem({})}) {
+    const auto u = at::randn({fi::parameterCount(s.problem)});
     fi::ScoringOptions options;
     options.chunk_size = 7;  // several chunks and a ragged last one
-    expect_close(fi::directional_derivatives(s.problem, u, s.train, options),
-                 explicit_dot(s.problem, s.train, u), 1e-5);
+    expectClose(fi::directionalDerivatives(s.problem, u, s.train, options),
+                explicitDot(s.problem, s.train, u), 1e-5);
   }
 }
 
 TEST(DirectionalDerivative, GradientDotProductsUseMeanTestGradient) {
-  const auto s = fi::make_mlp_problem({});
-  auto g_test = fi::per_sample_gradients(s.problem, s.validation).mean(0);
-  expect_close(fi::gradient_dot_products(s.problem, s.validation, s.train),
-               explicit_dot(s.problem, s.train, g_test), 1e-5);
+  const auto s = fi::makeMlpProblem({});
+  auto g_test = fi::perSampleGradients(s.problem, s.validation).mean(0);
+  expectClose(fi::gradientDotProducts(s.problem, s.validation, s.train),
+              explicitDot(s.problem, s.train, g_test), 1e-5);
 }
 
 TEST(DirectionalDerivative, RejectsWrongDirection) {
-  const auto s = fi::make_mlp_problem({});
-  EXPECT_THROW(fi::directional_derivatives(s.problem, at::zeros({3}), s.train),
+  const auto s = fi::makeMlpProblem({});
+  EXPECT_THROW(fi::directionalDerivatives(s.problem, at::zeros({3}), s.train),
                std::invalid_argument);
 }
 
@@ -65,35 +65,35 @@ TEST(ScoreBase, MatchesExactInfluenceOnSmallNets) {
   fi::LissaParams p;  // minibatch 32 as in production, deep and repeated for a tight estimate
   p.depth = 300;
   p.repeats = 2;
-  EXPECT_GE(fi::score_exact_pearson(trained(fi::make_mlp_problem({})), p), 0.99);
-  EXPECT_GE(fi::score_exact_pearson(trained(fi::make_conv_mlp_problem({})), p), 0.99);
+  EXPECT_GE(fi::scoreExactPearson(trained(fi::makeMlpProblem({})), p), 0.99);
+  EXPECT_GE(fi::scoreExactPearson(trained(fi::makeConvMlpProblem({})), p), 0.99);
 }
 
 TEST(ScoreBase, PredictsRidgeLeaveOneOutRetraining) {
-  const auto ridge = fi::make_ridge_problem({});
+  const auto ridge = fi::makeRidgeProblem({});
   fi::LissaParams p;
   p.depth = 400;
   p.damping = 1e-4;
   p.minibatch_size = static_cast<int64_t>(ridge.train.size());
-  EXPECT_GE(fi::ridge_loo_spearman(ridge, p), 0.9);
+  EXPECT_GE(fi::ridgeLooSpearman(ridge, p), 0.9);
 }
 
 TEST(Sharding, AlignedShardsAreBitwiseIdenticalOthersClose) {
-  const auto s = fi::make_mlp_problem({});
-  const auto u = at::randn({fi::parameter_count(s.problem)});
+  const auto s = fi::makeMlpProblem({});
+  const auto u = at::randn({fi::parameterCount(s.problem)});
   fi::ScoringOptions options;
   options.chunk_size = 8;
-  const auto whole = fi::directional_derivatives(s.problem, u, s.train, options);
+  const auto whole = fi::directionalDerivatives(s.problem, u, s.train, options);
   const auto n = static_cast<int64_t>(s.train.size());
   for (int64_t shards : {1, 2, 3, 5, 64}) {
-    auto plan = fi::plan_shards(n, shards, options.chunk_size);
+    auto plan = fi::planShards(n, shards, options.chunk_size);
     ASSERT_EQ(plan.front().begin, 0);
     ASSERT_EQ(plan.back().end, n);
     std::vector<double> joined;
     for (const auto& shard : plan) {
       EXPECT_EQ(shard.begin % options.chunk_size, 0);
       std::vector<int64_t> part(s.train.begin() + shard.begin, s.train.begin() + shard.end);
-      auto scores = fi::directional_derivatives(s.problem, u, part, options);
+      auto scores = fi::directionalDerivatives(s.problem, u, part, options);
       joined.insert(joined.end(), scores.begin(), scores.end());
     }
     EXPECT_EQ(joined, whole) << shards << " shards";  // bitwise
@@ -102,33 +102,33 @@ TEST(Sharding, AlignedShardsAreBitwiseIdenticalOthersClose) {
   std::vector<double> joined;
   for (int64_t begin = 0; begin < n; begin += 13) {
     std::vector<int64_t> part(s.train.begin() + begin, s.train.begin() + std::min(n, begin + 13));
-    auto scores = fi::directional_derivatives(s.problem, u, part, options);
+    auto scores = fi::directionalDerivatives(s.problem, u, part, options);
     joined.insert(joined.end(), scores.begin(), scores.end());
   }
-  expect_close(joined, whole, 1e-6);
+  expectClose(joined, whole, 1e-6);
 }
 
 TEST(Sharding, PlanCoversListInWholeChunks) {
-  auto plan = fi::plan_shards(100, 3, 8);  // 13 chunks -> 5, 4, 4
+  auto plan = fi::planShards(100, 3, 8);  // 13 chunks -> 5, 4, 4
   ASSERT_EQ(plan.size(), 3u);
   EXPECT_EQ(plan[0].end, 40);
   EXPECT_EQ(plan[1].begin, 40);
   EXPECT_EQ(plan[1].end, 72);
   EXPECT_EQ(plan[2].end, 100);
-  EXPECT_EQ(fi::plan_shards(10, 5, 8).size(), 2u);  // never an empty shard
-  EXPECT_TRUE(fi::plan_shards(0, 4, 8).empty());
-  EXPECT_THROW(fi::plan_shards(10, 0, 8), std::invalid_argument);
+  EXPECT_EQ(fi::planShards(10, 5, 8).size(), 2u);  // never an empty shard
+  EXPECT_TRUE(fi::planShards(0, 4, 8).empty());
+  EXPECT_THROW(fi::planShards(10, 0, 8), std::invalid_argument);
 }
 
 TEST(BaseInfluence, PerTaskScoresAndElites) {
-  auto s = trained(fi::make_mlp_problem({}));
+  auto s = trained(fi::makeMlpProblem({}));
   // Two "tasks" splitting the training and validation samples.
   fi::TaskSamples a{"a", {}, {}}, b{"b", {}, {}};
   for (auto i : s.train) (i % 2 ? b : a).scored.push_back(i);
   for (auto i : s.validation) (i % 2 ? b : a).validation.push_back(i);
   fi::BaseInfluenceParams params;
   params.lissa.seed = 11;
-  auto result = fi::compute_base_influence(s.problem, s.train, {a, b}, params);
+  auto result = fi::computeBaseInfluence(s.problem, s.train, {a, b}, params);
   ASSERT_EQ(result.size(), 2u);
   for (size_t t = 0; t < 2; ++t) {
     const auto& task = t == 0 ? a : b;
@@ -138,9 +138,9 @@ TEST(BaseInfluence, PerTaskScoresAndElites) {
     // s_val is task t's own LiSSA solve with seed + t, scored by the batched derivative.
     auto lissa = params.lissa;
     lissa.seed = 11 + t;
-    auto expected = fi::task_inverse_hvp(s.problem, s.train, task.validation, lissa);
+    auto expected = fi::taskInverseHvp(s.problem, s.train, task.validation, lissa);
     EXPECT_TRUE(at::equal(expected.solution, r.s_val));
-    expect_close(r.scores, explicit_dot(s.problem, task.scored, r.s_val), 1e-5);
+    expectClose(r.scores, explicitDot(s.problem, task.scored, r.s_val), 1e-5);
     // 5 % of 48 rounds to 2: the two highest scores, best first.
     ASSERT_EQ(r.elites.size(), 2u);
     auto sorted = r.scores;

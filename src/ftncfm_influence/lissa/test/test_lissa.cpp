@@ -15,134 +15,133 @@ namespace fi = ftncfm::influence;
 
 namespace {
 
-fi::SyntheticProblem trained_mlp(uint64_t seed = 0) {
+fi::SyntheticProblem trainedMlp(uint64_t seed = 0) {
   fi::MlpSpec spec;
   spec.seed = seed;
-  auto s = fi::make_mlp_problem(spec);
+  auto s = fi::makeMlpProblem(spec);
   fi::AdamSpec adam;
   adam.steps = 300;
-  fi::train_adam(s.problem, s.train, adam);
+  fi::trainAdam(s.problem, s.train, adam);
   return s;
 }
 
 fi::SyntheticProblem conv_net() {
-  auto s = fi::make_conv_mlp_problem({});
+  auto s = fi::makeConvMlpProblem({});
   fi::AdamSpec adam;
   adam.steps = 300;
-  fi::train_adam(s.problem, s.train, adam);
+  fi::trainAdam(s.problem, s.train, adam);
   return s;
 }
 
-double relative_error(const at::Tensor& a, const at::Tensor& b) {
+double relativeError(const at::Tensor& a, const at::Tensor& b) {
   return ((a.to(at::kDouble) - b.to(at::kDouble)).norm() / b.to(at::kDouble).norm()).item<double>();
 }
 
 }  // namespace
 
 TEST(HessianVector, MatchesExplicitHessianBothKinds) {
-  const auto s = trained_mlp();
-  const auto v = at::randn({fi::parameter_count(s.problem)});
-  auto idx = fi::index_tensor(s.train);
+  const auto s = trainedMlp();
+  const auto v = at::randn({fi::parameterCount(s.problem)});
+  auto idx = fi::indexTensor(s.train);
   for (auto kind : {fi::HessianKind::kGaussNewton, fi::HessianKind::kExact}) {
-    auto h = fi::explicit_hessian(s.problem, s.train, kind);
-    EXPECT_LT(relative_error(h, h.t()), 1e-5) << fi::to_string(kind);
-    auto hv = fi::hessian_vector_product(s.problem, idx, v, kind);
-    EXPECT_LT(relative_error(hv, h.mv(v.to(at::kDouble))), 1e-4) << fi::to_string(kind);
+    auto h = fi::explicitHessian(s.problem, s.train, kind);
+    EXPECT_LT(relativeError(h, h.t()), 1e-5) << fi::hessianKindName(kind);
+    auto hv = fi::hessianVectorProduct(s.problem, idx, v, kind);
+    EXPECT_LT(relativeError(hv, h.mv(v.to(at::kDouble))), 1e-4) << fi::hessianKindName(kind);
   }
   // Gauss-Newton is PSD; the exact Hessian of a net is not (its smallest eigenvalue is negative).
   auto gn =
-      at::linalg_eigvalsh(fi::explicit_hessian(s.problem, s.train, fi::HessianKind::kGaussNewton));
+      at::linalg_eigvalsh(fi::explicitHessian(s.problem, s.train, fi::HessianKind::kGaussNewton));
   EXPECT_GT(gn.min().item<double>(), -1e-6 * gn.max().item<double>());
 }
 
 TEST(HessianVector, RidgeTermEntersAsL2TimesIdentity) {
-  const auto ridge = fi::make_ridge_problem({});
-  const auto v = at::randn({fi::parameter_count(ridge.problem)});
-  auto x = ridge.inputs.index_select(0, fi::index_tensor(ridge.train)).to(at::kDouble);
+  const auto ridge = fi::makeRidgeProblem({});
+  const auto v = at::randn({fi::parameterCount(ridge.problem)});
+  auto x = ridge.inputs.index_select(0, fi::indexTensor(ridge.train)).to(at::kDouble);
   auto h = (2.0 / static_cast<double>(ridge.train.size())) * x.t().mm(x) +
            ridge.problem.l2 * at::eye(x.size(1), at::kDouble);
   for (auto kind : {fi::HessianKind::kGaussNewton, fi::HessianKind::kExact}) {
-    auto hv = fi::hessian_vector_product(ridge.problem, fi::index_tensor(ridge.train), v, kind);
-    EXPECT_LT(relative_error(hv, h.mv(v.to(at::kDouble))), 1e-5);
+    auto hv = fi::hessianVectorProduct(ridge.problem, fi::indexTensor(ridge.train), v, kind);
+    EXPECT_LT(relativeError(hv, h.mv(v.to(at::kDouble))), 1e-5);
   }
 }
 
 TEST(PowerIteration, FindsLambdaMaxAndShiftedEnd) {
-  const auto s = trained_mlp();
-  auto idx = fi::index_tensor(s.train);
+  const auto s = trainedMlp();
+  auto idx = fi::indexTensor(s.train);
   auto gn =
-      at::linalg_eigvalsh(fi::explicit_hessian(s.problem, s.train, fi::HessianKind::kGaussNewton));
+      at::linalg_eigvalsh(fi::explicitHessian(s.problem, s.train, fi::HessianKind::kGaussNewton));
   const double top = gn.max().item<double>();
-  auto power =
-      fi::power_iteration(s.problem, idx, fi::HessianKind::kGaussNewton, 200, 1, 0.0, 1e-6);
+  auto power = fi::powerIteration(s.problem, idx, fi::HessianKind::kGaussNewton, 200, 1, 0.0, 1e-6);
   EXPECT_NEAR(power.eigenvalue, top, 0.02 * top);
   // GN is singular here (more parameters than outputs): shifted by lambda_max, the dominant
   // eigenvalue is 0 - lambda_max.
   auto shifted =
-      fi::power_iteration(s.problem, idx, fi::HessianKind::kGaussNewton, 200, 1, top, 1e-6);
+      fi::powerIteration(s.problem, idx, fi::HessianKind::kGaussNewton, 200, 1, top, 1e-6);
   EXPECT_NEAR(shifted.eigenvalue, -top, 0.02 * top);
 }
 
 TEST(Spectrum, LanczosFindsBothEndsOfTheIndefiniteHessian) {
-  const auto s = trained_mlp();
-  auto ex = at::linalg_eigvalsh(fi::explicit_hessian(s.problem, s.train, fi::HessianKind::kExact));
+  const auto s = trainedMlp();
+  auto ex = at::linalg_eigvalsh(fi::explicitHessian(s.problem, s.train, fi::HessianKind::kExact));
   ASSERT_LT(ex.min().item<double>(), 0.0);  // the trained net's exact Hessian is indefinite
   auto spectrum =
-      fi::estimate_spectrum(s.problem, fi::index_tensor(s.train), fi::HessianKind::kExact, 60, 1);
+      fi::estimateSpectrum(s.problem, fi::indexTensor(s.train), fi::HessianKind::kExact, 60, 1);
   EXPECT_NEAR(spectrum.lambda_max, ex.max().item<double>(), 1e-3 * ex.max().item<double>());
   EXPECT_LT(spectrum.lambda_min, 0.5 * ex.min().item<double>());  // Ritz values lie inside
   EXPECT_GE(spectrum.lambda_min, ex.min().item<double>() - 1e-6);
 }
 
 TEST(Lissa, ConvergesToDampedInverseGaussNewton) {
-  EXPECT_GE(fi::lissa_exact_cosine(trained_mlp(), fi::HessianKind::kGaussNewton, 500), 0.999);
-  EXPECT_GE(fi::lissa_exact_cosine(conv_net(), fi::HessianKind::kGaussNewton, 500), 0.999);
+  EXPECT_GE(fi::lissaExactCosine(trainedMlp(), fi::HessianKind::kGaussNewton, 500), 0.999);
+  EXPECT_GE(fi::lissaExactCosine(conv_net(), fi::HessianKind::kGaussNewton, 500), 0.999);
 }
 
 TEST(Lissa, ConvergesWithExactIndefiniteHessianByRaisingDamping) {
-  const auto s = trained_mlp();
-  EXPECT_GE(fi::lissa_exact_cosine(s, fi::HessianKind::kExact, 500), 0.999);
+  const auto s = trainedMlp();
+  EXPECT_GE(fi::lissaExactCosine(s, fi::HessianKind::kExact, 500), 0.999);
   fi::LissaParams p;
   p.hessian = fi::HessianKind::kExact;
-  const auto r = fi::resolve_lissa_scale(s.problem, s.train, p);
+  const auto r = fi::resolveLissaScale(s.problem, s.train, p);
   ASSERT_LT(r.lambda_min, 0.0);
   EXPECT_GE(r.effective_damping, p.indefinite_margin * -r.lambda_min * (1 - 1e-9));
   EXPECT_DOUBLE_EQ(r.effective_damping, r.damping * r.scale);
   p.raise_damping_for_indefinite = false;
   p.scale = r.scale;
-  EXPECT_DOUBLE_EQ(fi::resolve_lissa_scale(s.problem, s.train, p).damping, 0.01);
+  EXPECT_DOUBLE_EQ(fi::resolveLissaScale(s.problem, s.train, p).damping, 0.01);
 }
 
 TEST(Lissa, DefaultsAutoScaleRecordsResidualsAndIsSeeded) {
-  const auto s = trained_mlp();
-  auto v = fi::mean_loss_gradient(s.problem, s.validation);
+  const auto s = trainedMlp();
+  auto v = fi::meanLossGradient(s.problem, s.validation);
   fi::LissaParams p;  // J = 50, d = 0.01, minibatch 32, R = 1, auto scale
   p.seed = 3;
-  auto a = fi::lissa_inverse_hvp(s.problem, v, s.train, p);
+  auto a = fi::lissaInverseHvp(s.problem, v, s.train, p);
   EXPECT_GT(a.scale, a.lambda_max);
   EXPECT_DOUBLE_EQ(a.scale, p.scale_margin * a.lambda_max);
   EXPECT_DOUBLE_EQ(a.effective_damping, 0.01 * a.scale);
   ASSERT_EQ(a.residuals.size(), 1u);
   ASSERT_EQ(a.residuals[0].size(), 50u);
   EXPECT_LT(a.residuals[0].back(), a.residuals[0].front());
-  auto b = fi::lissa_inverse_hvp(s.problem, v, s.train, p);
+  auto b = fi::lissaInverseHvp(s.problem, v, s.train, p);
   EXPECT_TRUE(at::equal(a.solution, b.solution));
   p.seed = 4;
-  auto c = fi::lissa_inverse_hvp(s.problem, v, s.train, p);
+  auto c = fi::lissaInverseHvp(s.problem, v, s.train, p);
   EXPECT_FALSE(at::equal(a.solution, c.solution));
   p.repeats = 3;
-  EXPECT_EQ(fi::lissa_inverse_hvp(s.problem, v, s.train, p).residuals.size(), 3u);
+  EXPECT_EQ(fi::lissaInverseHvp(s.problem, v, s.train, p).residuals.size(), 3u);
 }
 
 TEST(Lissa, TooSmallScaleGivesDivergenceError) {
-  const auto s = trained_mlp();
-  auto v = fi::mean_loss_gradient(s.problem, s.validation);
+  const auto s = trainedMlp();
+  auto v = fi::meanLossGradient(s.problem, s.validation);
   fi::LissaParams p;
-  const auto lambda_max = fi::resolve_lissa_scale(s.problem, s.train, p).lambda_max;
+  const auto lambda_max = fi::resolveLissaScale(s.problem, s.train, p).lambda_max;
   p.scale = 0.2 * lambda_max;
   p.minibatch_size = 1000;
   try {
-    fi::lissa_inverse_hvp(s.problem, v, s.train, p);
+    fi::lissaInverseHvp(s.problem, v, s.train, p);
     FAIL() << "expected DivergenceError";
   } catch (const fi::DivergenceError& e) {
     const std::string what = e.what();
@@ -152,7 +151,7 @@ TEST(Lissa, TooSmallScaleGivesDivergenceError) {
 }
 
 TEST(Lissa, NanInputGivesClearError) {
-  auto s = trained_mlp();
+  auto s = trainedMlp();
   fi::LissaParams p;
   // NaN in a validation target: g_val is NaN.
   auto bad_val = s;
@@ -162,8 +161,8 @@ TEST(Lissa, NanInputGivesClearError) {
   bad_val.problem.target = [targets](const at::Tensor& idx) {
     return targets.index_select(0, idx);
   };
-  auto v = fi::mean_loss_gradient(bad_val.problem, bad_val.validation);
-  EXPECT_THROW(fi::lissa_inverse_hvp(bad_val.problem, v, bad_val.train, p), fi::NonFiniteError);
+  auto v = fi::meanLossGradient(bad_val.problem, bad_val.validation);
+  EXPECT_THROW(fi::lissaInverseHvp(bad_val.problem, v, bad_val.train, p), fi::NonFiniteError);
   // NaN in a training input: the Hessian-vector products are NaN.
   auto bad_train = s;
   auto inputs = s.inputs.clone();
@@ -178,8 +177,8 @@ TEST(Lissa, NanInputGivesClearError) {
     return x;
   };
   try {
-    fi::lissa_inverse_hvp(bad_train.problem, fi::mean_loss_gradient(s.problem, s.validation),
-                          s.train, p);
+    fi::lissaInverseHvp(bad_train.problem, fi::meanLossGradient(s.problem, s.validation), s.train,
+                        p);
     FAIL() << "expected NonFiniteError";
   } catch (const fi::NonFiniteError& e) {
     EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos) << e.what();
@@ -187,30 +186,30 @@ TEST(Lissa, NanInputGivesClearError) {
 }
 
 TEST(Lissa, RejectsBadParameters) {
-  const auto s = trained_mlp();
-  auto v = fi::mean_loss_gradient(s.problem, s.validation);
+  const auto s = trainedMlp();
+  auto v = fi::meanLossGradient(s.problem, s.validation);
   fi::LissaParams p;
   p.depth = 0;
-  EXPECT_THROW(fi::lissa_inverse_hvp(s.problem, v, s.train, p), std::invalid_argument);
+  EXPECT_THROW(fi::lissaInverseHvp(s.problem, v, s.train, p), std::invalid_argument);
   p = {};
   p.damping = 1.5;
-  EXPECT_THROW(fi::lissa_inverse_hvp(s.problem, v, s.train, p), std::invalid_argument);
+  EXPECT_THROW(fi::lissaInverseHvp(s.problem, v, s.train, p), std::invalid_argument);
   p = {};
-  EXPECT_THROW(fi::lissa_inverse_hvp(s.problem, v.narrow(0, 0, 3), s.train, p),
+  EXPECT_THROW(fi::lissaInverseHvp(s.problem, v.narrow(0, 0, 3), s.train, p),
                std::invalid_argument);
-  EXPECT_THROW(fi::lissa_inverse_hvp(s.problem, v, {s.problem.size}, p), std::invalid_argument);
+  EXPECT_THROW(fi::lissaInverseHvp(s.problem, v, {s.problem.size}, p), std::invalid_argument);
 }
 
 TEST(ConjugateGradient, MatchesExplicitSolve) {
-  const auto s = trained_mlp();
-  auto v = fi::mean_loss_gradient(s.problem, s.validation);
+  const auto s = trainedMlp();
+  auto v = fi::meanLossGradient(s.problem, s.validation);
   const double damping = 0.05;
-  auto cg = fi::conjugate_gradient(s.problem, s.train, v, fi::HessianKind::kGaussNewton, damping,
-                                   500, 1e-6);
-  auto h = fi::explicit_hessian(s.problem, s.train, fi::HessianKind::kGaussNewton);
+  auto cg = fi::conjugateGradient(s.problem, s.train, v, fi::HessianKind::kGaussNewton, damping,
+                                  500, 1e-6);
+  auto h = fi::explicitHessian(s.problem, s.train, fi::HessianKind::kGaussNewton);
   auto exact = at::linalg_solve(h + damping * at::eye(h.size(0), at::kDouble),
                                 v.to(at::kDouble).unsqueeze(1))
                    .squeeze(1);
   EXPECT_LT(cg.relative_residual, 1e-4);
-  EXPECT_LT(relative_error(cg.solution, exact), 1e-3);
+  EXPECT_LT(relativeError(cg.solution, exact), 1e-3);
 }

@@ -7,8 +7,8 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "influence_coordinator");
   ros::NodeHandle private_nh("~");
   try {
-    ftncfm::InfluenceCoordinator coordinator(
-        private_nh, ftncfm::InfluenceCoordinatorParams::loadFromROS(private_nh));
+    ftncfm::influence::InfluenceCoordinator coordinator(
+        private_nh, ftncfm::influence::InfluenceCoordinatorParams::loadFromROS(private_nh));
     ros::AsyncSpinner spinner(2);  // blob downloads do not hold up heartbeats and shard requests
     spinner.start();
     ros::waitForShutdown();

@@ -7,8 +7,8 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "influence_worker");
   ros::NodeHandle private_nh("~");
   try {
-    ftncfm::InfluenceWorker worker(private_nh,
-                                   ftncfm::InfluenceWorkerParams::loadFromROS(private_nh));
+    ftncfm::influence::InfluenceWorker worker(
+        private_nh, ftncfm::influence::InfluenceWorkerParams::loadFromROS(private_nh));
     ros::AsyncSpinner spinner(1);  // heartbeats keep flowing while run() scores
     spinner.start();
     worker.run();

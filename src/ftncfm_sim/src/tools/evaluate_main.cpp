@@ -11,9 +11,8 @@
 //   --control-seed N (default 0) is mixed into the per-episode draw of the other instruction.
 // --name LABEL names the (single) policy in the JSONL and summaries (default: the spec, plus
 //   "+CONTROL"); --threads N sets torch's threads for checkpoint policies (default 1).
-// --resize ingest|model: checkpoint policies see camera images area-resized to the model's input
-//   as ingest made the training images (default, ingest_resize_policy.h), or resized inside the
-//   model (antialiased bilinear; not the training pixels).
+// Checkpoint policies get the camera frames as rendered: the model resizes them to its input with
+//   the resize ingest made the training images with (ftncfm_core image_resize.h).
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -21,16 +20,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_models/torch_policy.h"
 #include "ftncfm_sim/control_policies.h"
 #include "ftncfm_sim/evaluation.h"
 #include "ftncfm_sim/expert_policy.h"
-#include "ftncfm_sim/ingest_resize_policy.h"
 #include "ftncfm_sim/random_policy.h"
-#include "ftncfm_core/dataset_cache.h"
-#include "ftncfm_core/torch_policy.h"
 
 using namespace ftncfm;
 using namespace ftncfm::sim;
+using namespace ftncfm::models;
 
 namespace {
 
@@ -38,7 +37,7 @@ bool startsWith(const std::string& text, const std::string& prefix) {
   return text.compare(0, prefix.size(), prefix) == 0;
 }
 
-PolicyFactory baseFactory(const std::string& policy, int threads, bool model_resize) {
+PolicyFactory baseFactory(const std::string& policy, int threads) {
   if (policy == "expert")
     return [](const SimEnv& env, uint64_t) { return std::make_unique<ExpertPolicy>(&env); };
   if (policy == "random")
@@ -48,11 +47,8 @@ PolicyFactory baseFactory(const std::string& policy, int threads, bool model_res
     // Loaded once; each episode gets its own copy (TorchPolicy owns its model).
     auto model = std::make_shared<PolicyModel>(PolicyModel::load(policy.substr(checkpoint.size())));
     setTorchThreads(threads);
-    return [model, policy, model_resize](const SimEnv&, uint64_t) -> std::unique_ptr<Policy> {
-      auto torch_policy = std::make_unique<TorchPolicy>(model->clone(), policy);
-      if (model_resize) return torch_policy;
-      return std::make_unique<IngestResizePolicy>(
-          std::move(torch_policy), model->config().image_width, model->config().image_height);
+    return [model, policy](const SimEnv&, uint64_t) -> std::unique_ptr<Policy> {
+      return std::make_unique<TorchPolicy>(model->clone(), policy);
     };
   }
   if (startsWith(policy, mean_action)) {
@@ -73,8 +69,8 @@ PolicyFactory baseFactory(const std::string& policy, int threads, bool model_res
 }
 
 PolicyFactory factoryFor(const std::string& policy, const std::string& control,
-                         uint64_t control_seed, int threads, bool model_resize) {
-  PolicyFactory base = baseFactory(policy, threads, model_resize);
+                         uint64_t control_seed, int threads) {
+  PolicyFactory base = baseFactory(policy, threads);
   if (control.empty()) return base;
   if (control == "shuffled_instruction")
     return [base, control_seed](const SimEnv& env, uint64_t seed) -> std::unique_ptr<Policy> {
@@ -139,7 +135,6 @@ int main(int argc, char** argv) {
     std::string report_json, summary_json, control, name;
     uint64_t control_seed = 0;
     int threads = 1;
-    bool model_resize = false;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       auto value = [&]() -> std::string {
@@ -172,12 +167,7 @@ int main(int argc, char** argv) {
         control_seed = std::stoull(value());
       else if (a == "--name")
         name = value();
-      else if (a == "--resize") {
-        const std::string how = value();
-        if (how != "ingest" && how != "model")
-          throw std::invalid_argument("--resize must be ingest or model (got '" + how + "')");
-        model_resize = how == "model";
-      } else if (a == "--threads")
+      else if (a == "--threads")
         threads = std::stoi(value());
       else if (a == "--verbose")
         options.verbose = true;
@@ -196,8 +186,7 @@ int main(int argc, char** argv) {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& p : policies) {
       const std::string label = !name.empty() ? name : (control.empty() ? p : p + "+" + control);
-      reports.push_back(
-          evaluate(label, factoryFor(p, control, control_seed, threads, model_resize), options));
+      reports.push_back(evaluate(label, factoryFor(p, control, control_seed, threads), options));
       std::cout << reports.back().table() << std::endl;
       all.push_back(nlohmann::json::parse(reports.back().toJson()));
     }

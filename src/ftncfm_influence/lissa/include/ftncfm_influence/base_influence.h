@@ -36,15 +36,15 @@ struct BaseInfluenceParams {
 };
 
 // s_val of one task (LiSSA on the Hessian of train_indices' objective, v = g_val).
-LissaResult task_inverse_hvp(const RegressionProblem& problem,
-                             const std::vector<int64_t>& train_indices,
-                             const std::vector<int64_t>& validation_indices,
-                             const LissaParams& params);
+LissaResult taskInverseHvp(const RegressionProblem& problem,
+                           const std::vector<int64_t>& train_indices,
+                           const std::vector<int64_t>& validation_indices,
+                           const LissaParams& params);
 
 // Each task's LiSSA seed is params.lissa.seed + task position, so tasks are independent draws.
-std::vector<TaskInfluence> compute_base_influence(const RegressionProblem& problem,
-                                                  const std::vector<int64_t>& train_indices,
-                                                  const std::vector<TaskSamples>& tasks,
-                                                  const BaseInfluenceParams& params);
+std::vector<TaskInfluence> computeBaseInfluence(const RegressionProblem& problem,
+                                                const std::vector<int64_t>& train_indices,
+                                                const std::vector<TaskSamples>& tasks,
+                                                const BaseInfluenceParams& params);
 
 }  // namespace ftncfm::influence

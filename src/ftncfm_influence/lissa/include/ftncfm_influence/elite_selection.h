@@ -10,7 +10,7 @@ namespace ftncfm::influence {
 // least one per task; ties go to the lower position. Returned grouped by ascending task id, each
 // group by descending score. Throws std::invalid_argument on a size mismatch, a fraction outside
 // (0, 1] or a non-finite score.
-std::vector<int64_t> select_elites(const std::vector<double>& scores,
-                                   const std::vector<int64_t>& task_of_sample, double fraction);
+std::vector<int64_t> selectElites(const std::vector<double>& scores,
+                                  const std::vector<int64_t>& task_of_sample, double fraction);
 
 }  // namespace ftncfm::influence

@@ -7,27 +7,20 @@
 
 #include <cstdint>
 
+#include "ftncfm_influence/lissa_params.h"
 #include "ftncfm_influence/regression_problem.h"
 
 namespace ftncfm::influence {
 
-enum class HessianKind {
-  kGaussNewton,  // (2/(B k)) J^T J + l2 I: positive semi-definite, the default
-  kExact,        // full Hessian by double backward: indefinite on an under-trained network
-};
-
-const char* to_string(HessianKind kind);
-HessianKind hessian_kind_from_string(const char* name);  // "gauss_newton" | "exact"
-
 // H v on the samples idx; v and the result are flat parameter vectors, the result is detached.
-at::Tensor hessian_vector_product(const RegressionProblem& problem, const at::Tensor& idx,
-                                  const at::Tensor& v, HessianKind kind);
+at::Tensor hessianVectorProduct(const RegressionProblem& problem, const at::Tensor& idx,
+                                const at::Tensor& v, HessianKind kind);
 
 // J v for each sample of a batch whose outputs F = predict(idx) are still attached to the graph:
 // [B, k], by the double-backward trick (J v = d/dw <J^T w, v>), never forming a per-sample
 // gradient.
-at::Tensor output_jacobian_vector_product(const RegressionProblem& problem,
-                                          const at::Tensor& outputs, const at::Tensor& v);
+at::Tensor outputJacobianVectorProduct(const RegressionProblem& problem, const at::Tensor& outputs,
+                                       const at::Tensor& v);
 
 struct PowerIterationResult {
   double eigenvalue = 0.0;  // Rayleigh quotient of the dominant (largest-magnitude) eigenvalue
@@ -37,9 +30,9 @@ struct PowerIterationResult {
 
 // Dominant eigenvalue of (H - shift I) on idx, from a seeded random start; stops when the Rayleigh
 // quotient changes by less than tolerance (relative) or after max_iterations.
-PowerIterationResult power_iteration(const RegressionProblem& problem, const at::Tensor& idx,
-                                     HessianKind kind, int64_t max_iterations, uint64_t seed,
-                                     double shift = 0.0, double tolerance = 1e-3);
+PowerIterationResult powerIteration(const RegressionProblem& problem, const at::Tensor& idx,
+                                    HessianKind kind, int64_t max_iterations, uint64_t seed,
+                                    double shift = 0.0, double tolerance = 1e-3);
 
 struct SpectrumEstimate {
   double lambda_max = 0.0;
@@ -48,9 +41,9 @@ struct SpectrumEstimate {
 
 // lambda_max and lambda_min of H on idx from max_iterations Lanczos steps (Ritz values, which lie
 // inside the spectrum). Power iteration on the shifted operator H - lambda_max I finds lambda_min
-// too, but when |lambda_min| << lambda_max (a nearly trained net) its convergence ratio is about
+// too, but when |lambda_min| << lambdaMax (a nearly trained net) its convergence ratio is about
 // 1 - |lambda_min| / lambda_max: thousands of steps; Lanczos gets close in tens.
-SpectrumEstimate estimate_spectrum(const RegressionProblem& problem, const at::Tensor& idx,
-                                   HessianKind kind, int64_t max_iterations, uint64_t seed);
+SpectrumEstimate estimateSpectrum(const RegressionProblem& problem, const at::Tensor& idx,
+                                  HessianKind kind, int64_t max_iterations, uint64_t seed);
 
 }  // namespace ftncfm::influence

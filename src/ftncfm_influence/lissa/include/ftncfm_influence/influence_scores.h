@@ -22,16 +22,16 @@ struct ScoringOptions {
 // g_i^T direction for every sample in indices (order kept), with g_i = grad_theta L_i and
 // L_i = (1/k)||f_i - y_i||^2: computed as (2/k) (f_i - y_i)^T (J_i direction), where J_i direction
 // comes from one double-backward pass per chunk (no per-sample gradients).
-std::vector<double> directional_derivatives(const RegressionProblem& problem,
-                                            const at::Tensor& direction,
-                                            const std::vector<int64_t>& indices,
-                                            const ScoringOptions& options = {});
+std::vector<double> directionalDerivatives(const RegressionProblem& problem,
+                                           const at::Tensor& direction,
+                                           const std::vector<int64_t>& indices,
+                                           const ScoringOptions& options = {});
 
 // Stage 2's plain dot products g_test^T g_i, g_test the mean loss gradient over test_indices.
-std::vector<double> gradient_dot_products(const RegressionProblem& problem,
-                                          const std::vector<int64_t>& test_indices,
-                                          const std::vector<int64_t>& sample_indices,
-                                          const ScoringOptions& options = {});
+std::vector<double> gradientDotProducts(const RegressionProblem& problem,
+                                        const std::vector<int64_t>& test_indices,
+                                        const std::vector<int64_t>& sample_indices,
+                                        const ScoringOptions& options = {});
 
 // [begin, end) positions of one shard of a list of n samples.
 struct Shard {
@@ -41,6 +41,6 @@ struct Shard {
 
 // Splits n samples into at most n_shards contiguous shards of whole chunks (balanced by chunk
 // count), so directional_derivatives on each shard's sub-list agrees bitwise with the whole list.
-std::vector<Shard> plan_shards(int64_t n, int64_t n_shards, int64_t chunk_size);
+std::vector<Shard> planShards(int64_t n, int64_t n_shards, int64_t chunk_size);
 
 }  // namespace ftncfm::influence

@@ -15,14 +15,14 @@ namespace ftncfm::influence {
 
 // Cosine between deep full-batch LiSSA (depth steps) and the explicit solve of (H + d s I) x =
 // g_val.
-double lissa_exact_cosine(const SyntheticProblem& s, HessianKind kind, int64_t depth);
+double lissaExactCosine(const SyntheticProblem& s, HessianKind kind, int64_t depth);
 // Pearson between Score_base from minibatch LiSSA (params) and explicit g_val^T (H + d s I)^-1 g_i
 // with per-sample gradients.
-double score_exact_pearson(const SyntheticProblem& s, const LissaParams& params);
+double scoreExactPearson(const SyntheticProblem& s, const LissaParams& params);
 // Spearman between Score_base on a ridge problem and the change of validation loss when each
 // training sample is left out and the model refit exactly (positive Score = helpful = removing it
 // raises the validation loss by about Score / N).
-double ridge_loo_spearman(const SyntheticProblem& ridge, const LissaParams& params);
+double ridgeLooSpearman(const SyntheticProblem& ridge, const LissaParams& params);
 
 // On models small enough to form H (tanh MLP, 242 params; conv+MLP, 578 params) and on ridge
 // regression; each figure is the worse of the two nets where both are run.
@@ -42,7 +42,7 @@ constexpr int64_t kPearsonCheckDepth = 1000;  // score_pearson_exact: minibatch 
 constexpr int64_t kPearsonCheckRepeats = 4;
 constexpr int64_t kLooCheckDepth = 400;  // loo_spearman: full batch, d = 1e-4
 constexpr double kLooCheckDamping = 1e-4;
-SmallModelChecks run_small_model_checks(uint64_t seed);
+SmallModelChecks runSmallModelChecks(uint64_t seed);
 
 // On any model (the guide PolicyNet through the policy adapter, in influence_validation): LiSSA
 // with options.lissa (the defaults: J = 50) against a conjugate-gradient solve of the same damped
@@ -81,15 +81,15 @@ struct ModelChecks {
   int64_t scored_samples = 0;
 };
 // Only the seed agreement (no CG): R = options.lissa.repeats, seeds lissa.seed and second_seed.
-LissaAgreement lissa_seed_agreement(const RegressionProblem& problem,
-                                    const std::vector<int64_t>& train,
-                                    const std::vector<int64_t>& validation,
-                                    const std::vector<int64_t>& scored,
-                                    const ModelCheckOptions& options);
+LissaAgreement lissaSeedAgreement(const RegressionProblem& problem,
+                                  const std::vector<int64_t>& train,
+                                  const std::vector<int64_t>& validation,
+                                  const std::vector<int64_t>& scored,
+                                  const ModelCheckOptions& options);
 // log (optional) receives one line per finished stage.
-ModelChecks run_model_checks(const RegressionProblem& problem, const std::vector<int64_t>& train,
-                             const std::vector<int64_t>& validation,
-                             const std::vector<int64_t>& scored, const ModelCheckOptions& options,
-                             const std::function<void(const std::string&)>& log = {});
+ModelChecks runModelChecks(const RegressionProblem& problem, const std::vector<int64_t>& train,
+                           const std::vector<int64_t>& validation,
+                           const std::vector<int64_t>& scored, const ModelCheckOptions& options,
+                           const std::function<void(const std::string&)>& log = {});
 
 }  // namespace ftncfm::influence

@@ -6,8 +6,8 @@
 
 namespace ftncfm::influence {
 
-double cosine_similarity(const std::vector<double>& a, const std::vector<double>& b);
-double pearson_correlation(const std::vector<double>& a, const std::vector<double>& b);
-double spearman_correlation(const std::vector<double>& a, const std::vector<double>& b);
+double cosineSimilarity(const std::vector<double>& a, const std::vector<double>& b);
+double pearsonCorrelation(const std::vector<double>& a, const std::vector<double>& b);
+double spearmanCorrelation(const std::vector<double>& a, const std::vector<double>& b);
 
 }  // namespace ftncfm::influence

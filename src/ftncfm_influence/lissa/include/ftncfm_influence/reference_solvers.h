@@ -14,12 +14,12 @@ namespace ftncfm::influence {
 
 // Dense [P, P] Hessian of the objective on indices, built without hessian_vector_product:
 // Gauss-Newton from the explicit per-output Jacobian rows, exact from gradient-of-gradient rows.
-at::Tensor explicit_hessian(const RegressionProblem& problem, const std::vector<int64_t>& indices,
-                            HessianKind kind);
+at::Tensor explicitHessian(const RegressionProblem& problem, const std::vector<int64_t>& indices,
+                           HessianKind kind);
 
 // [n, P] per-sample loss gradients, each sample on its own.
-at::Tensor per_sample_gradients(const RegressionProblem& problem,
-                                const std::vector<int64_t>& indices);
+at::Tensor perSampleGradients(const RegressionProblem& problem,
+                              const std::vector<int64_t>& indices);
 
 struct ConjugateGradientResult {
   at::Tensor solution;
@@ -30,9 +30,9 @@ struct ConjugateGradientResult {
 // Solves (H + damping I) x = b with H on indices (full batch); H must be PSD after damping.
 // chunk_size > 0 forms each full-batch H x as the size-weighted sum of chunk HVPs (the same
 // operator, since H is a mean over samples): memory of one chunk's graph, not of all samples.
-ConjugateGradientResult conjugate_gradient(const RegressionProblem& problem,
-                                           const std::vector<int64_t>& indices, const at::Tensor& b,
-                                           HessianKind kind, double damping, int64_t max_iterations,
-                                           double tolerance, int64_t chunk_size = 0);
+ConjugateGradientResult conjugateGradient(const RegressionProblem& problem,
+                                          const std::vector<int64_t>& indices, const at::Tensor& b,
+                                          HessianKind kind, double damping, int64_t max_iterations,
+                                          double tolerance, int64_t chunk_size = 0);
 
 }  // namespace ftncfm::influence

@@ -25,23 +25,23 @@ struct RegressionProblem {
 };
 
 // Throws std::invalid_argument naming the field that is missing or wrong.
-void validate_problem(const RegressionProblem& problem);
-int64_t parameter_count(const RegressionProblem& problem);
+void validateProblem(const RegressionProblem& problem);
+int64_t parameterCount(const RegressionProblem& problem);
 
 // Parameter-space vectors are flat 1-D tensors in the order and dtype of problem.params.
 at::Tensor flatten(const std::vector<at::Tensor>& tensors);
 std::vector<at::Tensor> unflatten(const at::Tensor& flat, const std::vector<at::Tensor>& like);
-at::Tensor flat_parameters(const RegressionProblem& problem);  // detached copy of theta
-void set_flat_parameters(RegressionProblem& problem, const at::Tensor& flat);
+at::Tensor flatParameters(const RegressionProblem& problem);  // detached copy of theta
+void setFlatParameters(RegressionProblem& problem, const at::Tensor& flat);
 
-at::Tensor index_tensor(const std::vector<int64_t>& indices);
-std::vector<int64_t> all_indices(int64_t n);
+at::Tensor indexTensor(const std::vector<int64_t>& indices);
+std::vector<int64_t> allIndices(int64_t n);
 
 // Mean data loss over idx (no l2 term), differentiable.
-at::Tensor mean_loss(const RegressionProblem& problem, const at::Tensor& idx);
+at::Tensor meanLoss(const RegressionProblem& problem, const at::Tensor& idx);
 // Flat gradient of the mean data loss over indices (g_val, g_test), detached; summed in chunks so
 // memory stays bounded for a large validation set.
-at::Tensor mean_loss_gradient(const RegressionProblem& problem, const std::vector<int64_t>& indices,
-                              int64_t chunk_size = 256);
+at::Tensor meanLossGradient(const RegressionProblem& problem, const std::vector<int64_t>& indices,
+                            int64_t chunk_size = 256);
 
 }  // namespace ftncfm::influence

@@ -33,7 +33,7 @@ struct MlpSpec {
   uint64_t seed = 0;
 };
 // params = [W0, b0, W1, b1, ...], W_l [out, in]: f(x) = W_L tanh(... tanh(W_0 x + b_0) ...) + b_L.
-SyntheticProblem make_mlp_problem(const MlpSpec& spec);
+SyntheticProblem makeMlpProblem(const MlpSpec& spec);
 
 struct ConvMlpSpec {
   int64_t train_samples = 64;
@@ -45,7 +45,7 @@ struct ConvMlpSpec {
   double noise = 0.1;
   uint64_t seed = 0;
 };
-SyntheticProblem make_conv_mlp_problem(const ConvMlpSpec& spec);
+SyntheticProblem makeConvMlpProblem(const ConvMlpSpec& spec);
 
 struct RidgeSpec {
   int64_t train_samples = 80;
@@ -57,11 +57,11 @@ struct RidgeSpec {
 };
 // Linear model f(x) = w^T x (one output, no bias) at the exact minimizer of the ridge objective
 // over the training samples, computed in double precision.
-SyntheticProblem make_ridge_problem(const RidgeSpec& spec);
+SyntheticProblem makeRidgeProblem(const RidgeSpec& spec);
 
 // Minimizer of (1/n_norm) sum_{j in train, j != excluded} (w^T x_j - y_j)^2 + (l2/2) ||w||^2
 // (excluded < 0: none), in double: the leave-one-out retraining of the ridge problem.
-at::Tensor ridge_solution(const SyntheticProblem& ridge, int64_t excluded, int64_t n_norm);
+at::Tensor ridgeSolution(const SyntheticProblem& ridge, int64_t excluded, int64_t n_norm);
 
 struct AdamSpec {
   int64_t steps = 200;
@@ -71,7 +71,7 @@ struct AdamSpec {
 };
 // Adam on the objective (mean loss + l2/2 ||theta||^2) over seeded minibatches of train; returns
 // the final mean training loss. Brings a synthetic net near a minimum, like a guide model.
-double train_adam(RegressionProblem& problem, const std::vector<int64_t>& train,
-                  const AdamSpec& spec);
+double trainAdam(RegressionProblem& problem, const std::vector<int64_t>& train,
+                 const AdamSpec& spec);
 
 }  // namespace ftncfm::influence

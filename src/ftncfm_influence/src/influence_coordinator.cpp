@@ -1,0 +1,343 @@
+#include "ftncfm_influence/influence_coordinator.h"
+
+#include <ftncfm_msgs/InfluenceRecordArray.h>
+#include <ftncfm_msgs/InfluenceSummary.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "ftncfm_influence/influence_blob.h"
+#include "ftncfm_models/policy_model.h"
+#include "ftncfm_ros/conversions.h"
+#include "ftncfm_ros/parameter.h"
+
+namespace ftncfm::influence {
+
+using models::setTorchThreads;
+namespace {
+
+double monotonicSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+using ftncfm_ros::getPositiveParam;
+
+int64_t positiveInt(const ros::NodeHandle& nh, const std::string& name, int64_t fallback) {
+  return getPositiveParam<int>(nh, name, static_cast<int>(fallback));
+}
+
+std::string defaultOutputPath(const std::string& dataset_path) {
+  std::filesystem::path p(dataset_path);
+  return (p.parent_path() / (p.stem().string() + ".influence.json")).string();
+}
+
+}  // namespace
+
+InfluenceCoordinatorParams InfluenceCoordinatorParams::loadFromROS(const ros::NodeHandle& nh) {
+  InfluenceCoordinatorParams p;
+  LissaParams& l = p.defaults.lissa;
+  l.depth = positiveInt(nh, "lissa/depth", l.depth);
+  l.damping = getPositiveParam(nh, "lissa/damping", l.damping);
+  l.minibatch_size = positiveInt(nh, "lissa/minibatch_size", l.minibatch_size);
+  l.repeats = positiveInt(nh, "lissa/repeats", l.repeats);
+  nh.param("lissa/scale", l.scale, l.scale);
+  if (l.scale < 0) throw std::invalid_argument("parameter lissa/scale must be >= 0 (0 = auto)");
+  l.scale_margin = getPositiveParam(nh, "lissa/scale_margin", l.scale_margin);
+  l.power_iterations = positiveInt(nh, "lissa/power_iterations", l.power_iterations);
+  l.power_batch_size = positiveInt(nh, "lissa/power_batch_size", l.power_batch_size);
+  try {
+    l.hessian = hessianKindFromName(
+        ftncfm_ros::getParam<std::string>(nh, "lissa/hessian", hessianKindName(l.hessian)));
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("parameter lissa/hessian must be gauss_newton or exact");
+  }
+  int seed = static_cast<int>(l.seed);
+  nh.param("lissa/seed", seed, seed);
+  if (seed < 0) throw std::invalid_argument("parameter lissa/seed must be >= 0");
+  l.seed = static_cast<uint64_t>(seed);
+  p.defaults.chunk_size =
+      static_cast<uint32_t>(positiveInt(nh, "chunk_size", p.defaults.chunk_size));
+  p.defaults.chunks_per_shard =
+      static_cast<uint32_t>(positiveInt(nh, "chunks_per_shard", p.defaults.chunks_per_shard));
+  p.defaults.elite_fraction = getPositiveParam(nh, "elite_fraction", p.defaults.elite_fraction);
+  if (p.defaults.elite_fraction > 1) throw std::invalid_argument("elite_fraction must be <= 1");
+  p.defaults.heartbeat_timeout =
+      getPositiveParam(nh, "heartbeat_timeout", p.defaults.heartbeat_timeout);
+  p.no_worker_timeout = getPositiveParam(nh, "no_worker_timeout", p.no_worker_timeout);
+  p.retry_after = getPositiveParam(nh, "retry_after", p.retry_after);
+  p.max_blob_piece_bytes = static_cast<uint32_t>(
+      positiveInt(nh, "max_blob_piece_bytes", static_cast<int64_t>(p.max_blob_piece_bytes)));
+  p.threads = static_cast<int>(positiveInt(nh, "threads", p.threads));
+  return p;
+}
+
+InfluenceCoordinator::InfluenceCoordinator(ros::NodeHandle& private_nh,
+                                           const InfluenceCoordinatorParams& params)
+    : params_(params),
+      records_pub_(private_nh.advertise<ftncfm_msgs::InfluenceRecordArray>("records", 1, true)),
+      summary_pub_(private_nh.advertise<ftncfm_msgs::InfluenceSummary>("summary", 1, true)),
+      heartbeats_(
+          private_nh.subscribe("heartbeats", 100, &InfluenceCoordinator::onHeartbeat, this)),
+      request_shard_(
+          private_nh.advertiseService("request_shard", &InfluenceCoordinator::requestShard, this)),
+      submit_shard_(
+          private_nh.advertiseService("submit_shard", &InfluenceCoordinator::submitShard, this)),
+      fetch_blob_(
+          private_nh.advertiseService("fetch_blob", &InfluenceCoordinator::fetchBlob, this)),
+      server_(private_nh, "score_influence",
+              [this](const auto& goal, const auto& progress, const auto& cancel) {
+                return run(goal, progress, cancel);
+              }) {
+  setTorchThreads(params_.threads);
+  server_.status().idle("waiting for a ScoreInfluence goal");
+}
+
+InfluenceJobParams InfluenceCoordinator::jobParams(
+    const ftncfm_msgs::ScoreInfluenceGoal& goal) const {
+  InfluenceJobParams p = params_.defaults;
+  p.dataset_path = goal.dataset_path;
+  p.model_path = goal.model_path;
+  p.tasks = goal.tasks;
+  if (goal.depth > 0) p.lissa.depth = goal.depth;
+  if (goal.damping > 0) p.lissa.damping = goal.damping;
+  if (goal.scale > 0) p.lissa.scale = goal.scale;
+  if (goal.minibatch > 0) p.lissa.minibatch_size = goal.minibatch;
+  if (goal.repeats > 0) p.lissa.repeats = goal.repeats;
+  p.lissa.seed = goal.seed;
+  return p;
+}
+
+ftncfm_msgs::ScoreInfluenceResult InfluenceCoordinator::run(
+    const ftncfm_msgs::ScoreInfluenceGoal& goal, const ProgressSink& progress,
+    const CancelToken& cancel) {
+  const double start = monotonicSeconds();
+  const std::string output_path =
+      goal.output_path.empty() ? defaultOutputPath(goal.dataset_path) : goal.output_path;
+  auto job = std::make_shared<InfluenceScoringJob>(jobParams(goal), progress, cancel);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    job_ = job;
+    job_id_ =
+        job->datasetId() + "-" + job->modelBlob().checksum + "-" + std::to_string(++job_counter_);
+    blobs_.clear();
+    blobs_[job->datasetBlob().checksum] = job->datasetBlob();
+    blobs_[job->modelBlob().checksum] = job->modelBlob();
+    last_heartbeat_.clear();
+  }
+  // Whatever happens below, workers must stop getting (and delivering to) this job.
+  struct ClearJob {
+    InfluenceCoordinator* self;
+    ~ClearJob() {
+      std::lock_guard<std::mutex> lock(self->mutex_);
+      self->job_.reset();
+      self->job_id_.clear();
+    }
+  } clear_job{this};
+
+  EtaEstimator eta;
+  eta.start();
+  double last_live = monotonicSeconds();
+  const uint64_t total = job->totalSamples();
+  while (true) {
+    cancel.throwIfCancelled();
+    uint64_t done = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const double now = monotonicSeconds();
+      for (uint32_t shard : job->scheduler().expire(now)) {
+        ROS_WARN_STREAM("influence_coordinator: shard " << shard << " timed out (no heartbeat for "
+                                                        << job->params().heartbeat_timeout
+                                                        << " s); it will be reassigned");
+      }
+      if (job->complete()) break;
+      if (job->scheduler().liveWorkers(now) > 0) last_live = now;
+      if (now - last_live > params_.no_worker_timeout) {
+        throw std::runtime_error(
+            "no influence_worker was alive for " + std::to_string(params_.no_worker_timeout) +
+            " s (no_worker_timeout) with " +
+            std::to_string(job->shards().size() - job->scheduler().completedCount()) +
+            " shards open: start influence_worker nodes");
+      }
+      done = std::min<uint64_t>(total, job->samplesScored() + samplesInFlight());
+    }
+    Progress p;
+    p.stage = "scoring";
+    p.done = done;
+    p.total = total;
+    p.eta_seconds = eta.etaSeconds(done, total);
+    progress(p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  Progress finished;
+  finished.stage = "scoring";
+  finished.done = finished.total = total;
+  finished.eta_seconds = 0;
+  progress(finished);
+
+  InfluenceResults results;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    results = job->results(monotonicSeconds() - start);
+  }
+  cancel.throwIfCancelled();  // last point at which a cancel leaves nothing behind
+  writeInfluenceResults(results, output_path);
+  publishResults(results, output_path);
+
+  ftncfm_msgs::ScoreInfluenceResult result;
+  result.output_path = output_path;
+  result.samples_scored = static_cast<uint32_t>(results.records.size());
+  result.seconds = results.seconds;
+  return result;
+}
+
+uint64_t InfluenceCoordinator::samplesInFlight() const {
+  uint64_t in_flight = 0;
+  for (const auto& [worker, beat] : last_heartbeat_) {
+    if (beat.job_id != job_id_ || beat.state != ftncfm_msgs::WorkerHeartbeat::SCORING) continue;
+    if (beat.shard_id >= job_->shards().size() || job_->scheduler().isComplete(beat.shard_id)) {
+      continue;
+    }
+    const uint64_t size = job_->shards()[beat.shard_id].samples.size();
+    in_flight += std::min<uint64_t>(
+        size, static_cast<uint64_t>(beat.chunks_done) * job_->params().chunk_size);
+  }
+  return in_flight;
+}
+
+void InfluenceCoordinator::publishResults(const InfluenceResults& results,
+                                          const std::string& path) {
+  const ros::Time stamp = ros::Time::now();
+  ftncfm_msgs::InfluenceRecordArray array;
+  array.header.stamp = stamp;
+  array.dataset_id = results.dataset_id;
+  array.model_id = results.model_id;
+  ftncfm_msgs::InfluenceSummary summary;
+  summary.header.stamp = stamp;
+  summary.dataset_id = results.dataset_id;
+  summary.model_id = results.model_id;
+  summary.output_path = path;
+  summary.min_score = std::numeric_limits<double>::infinity();
+  summary.max_score = -std::numeric_limits<double>::infinity();
+  std::set<std::string> workers;
+  double sum = 0;
+  for (const InfluenceRow& row : results.records) {
+    ftncfm_msgs::InfluenceRecord rec;
+    rec.id = ftncfm_ros::toRos(row.id);
+    rec.task = row.task;
+    rec.base_score = row.base_score;
+    rec.elite = row.elite;
+    rec.score_i = row.score_i;
+    rec.score_contrast = row.score_contrast;
+    rec.counterexample_template = row.counterexample_template;
+    rec.refined_weight = row.refined_weight;
+    rec.sampling_probability = row.sampling_probability;
+    rec.worker_id = row.worker_id;
+    array.records.push_back(rec);
+    sum += row.base_score;
+    summary.min_score = std::min(summary.min_score, row.base_score);
+    summary.max_score = std::max(summary.max_score, row.base_score);
+    summary.elites += row.elite ? 1 : 0;
+    workers.insert(row.worker_id);
+  }
+  summary.samples = static_cast<uint32_t>(results.records.size());
+  if (results.records.empty()) summary.min_score = summary.max_score = 0;
+  summary.mean_score = results.records.empty() ? 0.0 : sum / results.records.size();
+  summary.tasks = static_cast<uint32_t>(results.tasks.size());
+  summary.workers = static_cast<uint32_t>(workers.size());
+  summary.shards = static_cast<uint32_t>(results.shards.size());
+  for (const ShardLog& s : results.shards) {
+    summary.shards_reassigned += s.attempts.empty() ? 0 : s.attempts.size() - 1;
+  }
+  summary.seconds = results.seconds;
+  records_pub_.publish(array);
+  summary_pub_.publish(summary);
+}
+
+bool InfluenceCoordinator::requestShard(ftncfm_msgs::RequestShard::Request& req,
+                                        ftncfm_msgs::RequestShard::Response& res) {
+  res.assigned = false;
+  res.retry_after = params_.retry_after;
+  if (req.worker_id.empty()) return true;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!job_) return true;
+  const auto shard = job_->scheduler().assign(req.worker_id, monotonicSeconds());
+  if (!shard) return true;
+  const ScoringShard& s = job_->shards()[*shard];
+  const TaskSolution& task = job_->tasks()[s.task];
+  res.assigned = true;
+  res.job_id = job_id_;
+  res.shard_id = *shard;
+  res.task = task.task;
+  res.sample_indices = s.samples;
+  res.chunk_size = job_->params().chunk_size;
+  res.s_val = task.s_val;
+  res.dataset_checksum = job_->datasetBlob().checksum;
+  res.dataset_bytes = job_->datasetBlob().bytes;
+  res.model_checksum = job_->modelBlob().checksum;
+  res.model_bytes = job_->modelBlob().bytes;
+  ROS_INFO_STREAM("influence_coordinator: shard " << *shard << " (" << s.samples.size()
+                                                  << " samples of '" << task.task << "') -> "
+                                                  << req.worker_id);
+  return true;
+}
+
+bool InfluenceCoordinator::submitShard(ftncfm_msgs::SubmitShard::Request& req,
+                                       ftncfm_msgs::SubmitShard::Response& res) {
+  const auto& result = req.result;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!job_ || result.job_id != job_id_) {
+    res.accepted = false;
+    res.reason = "no such job (finished or cancelled)";
+    return true;
+  }
+  try {
+    res.accepted = job_->acceptResult(result.shard_id, result.scores, result.worker_id);
+    res.reason = res.accepted ? "" : "duplicate: shard already scored";
+  } catch (const std::exception& err) {
+    res.accepted = false;
+    res.reason = err.what();
+  }
+  if (!res.accepted) {
+    ROS_WARN_STREAM("influence_coordinator: result of shard " << result.shard_id << " from "
+                                                              << result.worker_id
+                                                              << " dropped: " << res.reason);
+  }
+  return true;
+}
+
+bool InfluenceCoordinator::fetchBlob(ftncfm_msgs::FetchBlob::Request& req,
+                                     ftncfm_msgs::FetchBlob::Response& res) {
+  BlobInfo blob;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = blobs_.find(req.checksum);
+    if (it == blobs_.end()) {
+      res.found = false;
+      res.error = "no blob " + req.checksum + " is served (only the current job's files are)";
+      return true;
+    }
+    blob = it->second;
+  }
+  try {
+    const uint32_t n = std::min(std::max<uint32_t>(req.max_bytes, 1), params_.max_blob_piece_bytes);
+    res.data = readFilePiece(blob.path, req.offset, n, &res.total_bytes);
+    res.found = true;
+  } catch (const std::exception& err) {
+    res.found = false;
+    res.error = err.what();
+  }
+  return true;
+}
+
+void InfluenceCoordinator::onHeartbeat(const ftncfm_msgs::WorkerHeartbeat::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_heartbeat_[msg->worker_id] = *msg;
+  if (job_) job_->scheduler().heartbeat(msg->worker_id, monotonicSeconds());
+}
+
+}  // namespace ftncfm::influence

@@ -1,9 +1,0 @@
-#include <ros/ros.h>
-
-#include "ftncfm_influence/ingest_node.h"
-
-int main(int argc, char** argv) {
-  ros::init(argc, argv, "ingest_node");
-  ros::NodeHandle private_nh("~");
-  return ftncfm::IngestNode(private_nh).run();
-}

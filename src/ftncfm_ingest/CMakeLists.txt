@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.16)
+project(ftncfm_ingest)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Werror)
+
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3 REQUIRED)
+
+# ftncfm_ingest: bags -> ftncfm::Dataset (a ROS-free interface, rosbag inside) and the recorded-layout
+# writer the tests and benches fake bags with. ftncfm_ingest_ros: parameters from ROS and the node.
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ftncfm_ingest ftncfm_ingest_ros
+  CATKIN_DEPENDS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs
+  DEPENDS OpenCV)
+
+add_library(ftncfm_ingest
+  src/bag_ingest.cpp
+  src/episode_assembly.cpp
+  src/image_decode.cpp
+  src/ingest_params.cpp
+  src/stream_sync.cpp
+  src/task_resolver.cpp
+  src/validation_split.cpp
+  src/synthetic_bag.cpp)
+target_include_directories(ftncfm_ingest PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(ftncfm_ingest SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
+  PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ftncfm_ingest PUBLIC ${catkin_LIBRARIES}
+  PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+add_dependencies(ftncfm_ingest ${catkin_EXPORTED_TARGETS})
+
+add_library(ftncfm_ingest_ros src/ingest_params_ros.cpp src/ingest_node.cpp)
+target_link_libraries(ftncfm_ingest_ros PUBLIC ftncfm_ingest ${catkin_LIBRARIES})
+
+add_executable(ingest_node src/nodes/ingest_node_main.cpp)
+target_link_libraries(ingest_node ftncfm_ingest_ros)
+
+# The same library for scripts, without a ROS master; and throughput and peak memory at several bag
+# sizes (docs/results/ingest_bench.json).
+add_executable(ftncfm_ingest_cli src/tools/ingest_cli.cpp)
+set_target_properties(ftncfm_ingest_cli PROPERTIES OUTPUT_NAME ftncfm_ingest)
+target_link_libraries(ftncfm_ingest_cli ftncfm_ingest)
+add_executable(ingest_bench src/tools/ingest_bench.cpp)
+target_link_libraries(ingest_bench ftncfm_ingest)
+
+install(TARGETS ftncfm_ingest ftncfm_ingest_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS ingest_node ingest_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ftncfm_ingest_cli RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(test_name test_ingest_parts test_bag_ingest)
+    catkin_add_gtest(${test_name} test/${test_name}.cpp)
+    # The tests encode images themselves (cv::imencode) to feed the decoder.
+    target_include_directories(${test_name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(${test_name} ftncfm_ingest ${OpenCV_LIBS} gtest_main)
+  endforeach()
+endif()

@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>ftncfm_ingest</name>
+  <version>0.1.0</version>
+  <description>Recorded demonstration bags into ftncfm data sets (file and live): bag reading, stream
+    sync, episodes, tasks, validation split; the ingest node, CLI and bench.</description>
+  <maintainer email="dev@ftncfm.invalid">ftncfm developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>ftncfm_core</depend>
+  <depend>ftncfm_ros</depend>
+  <depend>roscpp</depend>
+  <depend>rosbag</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>opencv</depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <test_depend>rosunit</test_depend>
+</package>

@@ -1,0 +1,9 @@
+#include <ros/ros.h>
+
+#include "ftncfm_ingest/ingest_node.h"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "ingest_node");
+  ros::NodeHandle private_nh("~");
+  return ftncfm::ingest::IngestNode(private_nh).run();
+}

@@ -1,0 +1,163 @@
+#include "ftncfm_ingest/synthetic_bag.h"
+
+#include "ftncfm_core/bag_layout.h"
+
+#include <rosbag/bag.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/Joy.h>
+#include <std_msgs/String.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ftncfm::ingest {
+
+double syntheticJoint(size_t joint, uint32_t step) {
+  return 0.1 * static_cast<double>(joint + 1) + 0.01 * static_cast<double>((joint + 1) * step);
+}
+
+std::vector<float> syntheticAction(uint32_t step) {
+  return {0.01f * step, -0.02f * step, 0.5f, step % 2 ? 1.0f : -1.0f};
+}
+
+void syntheticColor(uint32_t step, uint8_t rgb[3]) {
+  rgb[0] = static_cast<uint8_t>(40 + (step * 20) % 200);
+  rgb[1] = 120;
+  rgb[2] = static_cast<uint8_t>(220 - (step * 10) % 200);
+}
+
+struct SyntheticBagWriter::Impl {
+  rosbag::Bag bag;
+};
+
+SyntheticBagWriter::SyntheticBagWriter(const std::string& path, const std::string& compression)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->bag.open(path, rosbag::bagmode::Write);
+  if (compression == "bz2") {
+    impl_->bag.setCompression(rosbag::compression::BZ2);
+  } else if (compression == "lz4") {
+    impl_->bag.setCompression(rosbag::compression::LZ4);
+  } else if (compression != "none") {
+    throw std::invalid_argument("unknown bag compression '" + compression + "'");
+  }
+}
+
+SyntheticBagWriter::~SyntheticBagWriter() { close(); }
+
+void SyntheticBagWriter::close() {
+  if (impl_->bag.isOpen()) impl_->bag.close();
+}
+
+uint64_t SyntheticBagWriter::bytes() const { return impl_->bag.getSize(); }
+
+void SyntheticBagWriter::writeString(const std::string& topic, double t, const std::string& text) {
+  std_msgs::String msg;
+  msg.data = text;
+  impl_->bag.write(topic, ros::Time(t), msg);
+}
+
+namespace {
+
+// A uniform image of the step's color, in the layout of `encoding`.
+cv::Mat bgrImage(const SyntheticEpisode& e, uint32_t step) {
+  uint8_t rgb[3];
+  syntheticColor(step, rgb);
+  return cv::Mat(e.height, e.width, CV_8UC3, cv::Scalar(rgb[2], rgb[1], rgb[0]));
+}
+
+sensor_msgs::Image rawImage(const SyntheticEpisode& e, uint32_t step) {
+  const cv::Mat bgr = bgrImage(e, step);
+  cv::Mat out;
+  if (e.encoding == "rgb8" || e.encoding == "yuv422") {
+    cv::cvtColor(bgr, out, cv::COLOR_BGR2RGB);
+  } else if (e.encoding == "bgr8") {
+    out = bgr;
+  } else if (e.encoding == "mono8") {
+    cv::cvtColor(bgr, out, cv::COLOR_BGR2GRAY);
+  } else {
+    throw std::invalid_argument("synthetic bags cannot write encoding " + e.encoding);
+  }
+  sensor_msgs::Image msg;
+  msg.width = static_cast<uint32_t>(e.width);
+  msg.height = static_cast<uint32_t>(e.height);
+  msg.encoding = e.encoding;
+  msg.step = static_cast<uint32_t>(e.width * out.channels());
+  msg.data.assign(out.data, out.data + out.total() * out.elemSize());
+  return msg;
+}
+
+sensor_msgs::CompressedImage compressedImage(const SyntheticEpisode& e, uint32_t step) {
+  const std::string& format = e.compressed_format;
+  const bool png = format.find("png") != std::string::npos;
+  cv::Mat file = bgrImage(e, step);  // "compressed bgr8": normal colors in the file
+  if (format.find("compressed rgb8") != std::string::npos)
+    cv::cvtColor(file, file, cv::COLOR_BGR2RGB);
+  if (format.rfind("mono8", 0) == 0) cv::cvtColor(file, file, cv::COLOR_BGR2GRAY);
+  sensor_msgs::CompressedImage msg;
+  msg.format = format;
+  if (!cv::imencode(png ? ".png" : ".jpg", file, msg.data)) {
+    throw std::runtime_error("cv::imencode failed");
+  }
+  return msg;
+}
+
+}  // namespace
+
+void SyntheticBagWriter::write(const SyntheticEpisode& e) {
+  rosbag::Bag& bag = impl_->bag;
+  const ros::Time start(e.start_s);
+  if (e.markers)
+    writeString(bag_layout::kEpisodeTopic, e.start_s, bag_layout::episodeStartMarker(e.index));
+  if (!e.instruction.empty()) writeString(bag_layout::kInstructionTopic, e.start_s, e.instruction);
+  if (!e.task.empty()) writeString(bag_layout::kTaskTopic, e.start_s, e.task);
+  if (!e.scene_spec.empty()) writeString(bag_layout::kSceneSpecTopic, e.start_s, e.scene_spec);
+  for (uint32_t step = 0; step < e.steps; ++step) {
+    const ros::Time t(e.start_s + step / e.rate_hz);
+    const int s = static_cast<int>(step);
+    std_msgs::Header header;
+    header.stamp = t;
+    header.frame_id = "camera";
+    if (e.compressed_format.empty()) {
+      sensor_msgs::Image image = rawImage(e, step);
+      image.header = header;
+      if (s == e.short_image_step) image.data.pop_back();
+      if (s == e.unknown_encoding_step) image.encoding = "yuv422";
+      bag.write(bag_layout::kImageTopic, t, image);
+    } else {
+      sensor_msgs::CompressedImage image = compressedImage(e, step);
+      image.header = header;
+      bag.write(bag_layout::kCompressedImageTopic, t, image);
+    }
+    size_t joint = 0;
+    for (const auto& [topic, names] : e.joint_topics) {
+      sensor_msgs::JointState js;
+      js.header.stamp = s == e.backwards_stamp_step ? t - ros::Duration(0.5) : t;
+      for (const auto& name : names) {
+        js.name.push_back(name);
+        js.position.push_back(s == e.nan_state_step ? std::numeric_limits<double>::quiet_NaN()
+                                                    : syntheticJoint(joint, step));
+        js.velocity.push_back(0.0);
+        ++joint;
+      }
+      bag.write(topic, t, js);
+    }
+    if (e.action) {
+      sensor_msgs::Joy joy;
+      joy.header = header;
+      joy.axes = syntheticAction(step);
+      if (s == e.inf_action_step) joy.axes[1] = std::numeric_limits<float>::infinity();
+      bag.write(bag_layout::kActionTopic, t, joy);
+    }
+  }
+  if (e.markers && e.end_marker) {
+    writeString(bag_layout::kEpisodeTopic, e.start_s + (e.steps - 1) / e.rate_hz,
+                bag_layout::episodeEndMarker(e.index, e.success));
+  }
+}
+
+}  // namespace ftncfm::ingest

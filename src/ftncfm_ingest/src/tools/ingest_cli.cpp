@@ -1,0 +1,66 @@
+// ftncfm_ingest: the ingest library for scripts, without a ROS master.
+//   ftncfm_ingest -o data/dataset.ftds [--NAME VALUE]... BAG...
+// NAME is any parameter of config/ingest.yaml; lists are comma-separated.
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_ingest/ingest.h"
+
+namespace {
+
+void usage() {
+  std::cerr << "usage: ftncfm_ingest -o CACHE [--NAME VALUE]... BAG...\nparameters:";
+  for (const auto& name : ftncfm::ingest::IngestParams::names()) std::cerr << " " << name;
+  std::cerr << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    ftncfm::ingest::IngestParams params;
+    std::string output;
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "-h" || arg == "--help") {
+        usage();
+        return 0;
+      }
+      if ((arg == "-o" || arg == "--output") && i + 1 < argc) {
+        output = argv[++i];
+      } else if (arg.rfind("--", 0) == 0 && i + 1 < argc) {
+        params.set(arg.substr(2), {argv[++i]});
+      } else if (arg.rfind("-", 0) == 0) {
+        usage();
+        return 2;
+      } else {
+        params.bag_paths.push_back(arg);
+      }
+    }
+    if (output.empty()) {
+      usage();
+      return 2;
+    }
+    const auto result =
+        ftncfm::ingest::ingestBags(params, [](const ftncfm::ingest::IngestProgress& p) {
+          std::fprintf(stderr, "\r[ingest] bag %zu/%zu  %zu episodes  %zu samples  %.1f/%.1f MB ",
+                       p.bags_done, p.bags_total, p.episodes_done, p.samples, p.bytes_done / 1e6,
+                       p.bytes_total / 1e6);
+        });
+    std::fprintf(stderr, "\n");
+    for (const auto& s : result.report.skipped) {
+      std::cerr << "[ingest] skipped " << s.bag << "/" << s.episode << ": " << s.reason << "\n";
+    }
+    for (const auto& w : result.report.warnings) std::cerr << "[ingest] warning: " << w << "\n";
+    const std::string id = ftncfm::saveDatasetCache(result.dataset, output);
+    std::cout << result.report.summary() << "\n"
+              << "dataset " << id << " -> " << output << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "ftncfm_ingest: " << e.what() << "\n";
+    return 1;
+  }
+}

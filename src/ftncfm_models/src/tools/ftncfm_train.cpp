@@ -1,0 +1,126 @@
+// Trains a policy (or, with --budget-steps / --guide-of, a guide model) on a data set cache and
+// writes a self-contained checkpoint. ROS-free; see --help.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_models/training_options.h"
+
+namespace {
+
+constexpr char kUsage[] = R"(usage: ftncfm_train --data CACHE --out CHECKPOINT [options]
+  --data FILE             data set cache (saveDatasetCache); trains on its train split,
+                          validates on its validation split
+  --out FILE              policy checkpoint to write
+  --result FILE           JSON summary (steps, seconds, stop reason, losses)
+  --state FILE            training state for exact resume, written every --checkpoint-every steps
+  --checkpoint-every N    (default 0: only at the end)
+  --resume FILE           continue exactly from a training state
+  --threads N             torch threads (default 1)
+  --seed N                (default 1)
+  --lr X --weight-decay X --batch N            AdamW (defaults 1e-4, 1e-2, 256)
+  --max-steps N --eval-every N --patience N --min-improvement X   convergence rule
+  --budget-steps N        train exactly N steps
+  --guide-of N            guide model: train exactly guide-fraction x N steps (N = the standard
+  --guide-fraction X        budget's step count; default fraction 0.10)
+  --augment-shift N       random image shifts of up to N pixels (default 0)
+  --log-every N
+  --image-encoder cnn_patches|cnn_keypoints|film_keypoints  --image-size N
+  --cnn-channels 16,32,32  --cnn-strides 2,2,1
+  --no-coordinate-channels  --keypoints N  --d-model N  --heads N  --layers N
+  --feedforward N  --dropout X  --max-tokens N  --action-hidden N
+)";
+
+// --max-steps -> max_steps: the option's name in the shared table (training_options.h).
+std::string optionName(const std::string& flag) {
+  std::string name = flag.substr(2);
+  for (char& c : name) {
+    if (c == '-') c = '_';
+  }
+  return name;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ftncfm::models::TrainingRunOptions options;
+  ftncfm::models::TrainingConfig config;
+  std::string data_path, out_path, result_path;
+  const std::map<std::string, std::function<void(const std::string&)>> paths = {
+      {"--data", [&](const std::string& v) { data_path = v; }},
+      {"--out", [&](const std::string& v) { out_path = v; }},
+      {"--result", [&](const std::string& v) { result_path = v; }},
+      {"--state", [&](const std::string& v) { options.config.checkpoint_path = v; }},
+      {"--resume", [&](const std::string& v) { options.config.resume_from = v; }},
+  };
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--help" || arg == "-h") {
+        std::fputs(kUsage, stdout);
+        return 0;
+      }
+      if (arg == "--no-coordinate-channels") {
+        ftncfm::models::setTrainingOption(options, "coordinate_channels", "false");
+        continue;
+      }
+      if (arg.rfind("--", 0) != 0) throw std::invalid_argument("unexpected argument " + arg);
+      if (i + 1 >= argc) throw std::invalid_argument("option " + arg + " needs a value");
+      const auto path = paths.find(arg);
+      if (path != paths.end()) {
+        path->second(argv[++i]);
+      } else {
+        ftncfm::models::setTrainingOption(options, optionName(arg), argv[++i]);
+      }
+    }
+    if (data_path.empty() || out_path.empty()) {
+      throw std::invalid_argument("--data and --out are required");
+    }
+    config = options.resolved();
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "ftncfm_train: %s\n%s", error.what(), kUsage);
+    return 2;
+  }
+
+  try {
+    ftncfm::DatasetCacheInfo info;
+    const ftncfm::Dataset data = ftncfm::loadDatasetCache(data_path, &info);
+    std::printf("ftncfm_train: %zu samples (%zu train, %zu validation) from %s (id %s)\n",
+                data.samples.size(), data.train_indices.size(), data.validation_indices.size(),
+                data_path.c_str(), info.id.c_str());
+    const auto result = ftncfm::models::train(data, config);
+    result.model.save(out_path);
+    std::printf("ftncfm_train: %lld steps in %.1f s (%s), best val %.5f, final val %.5f -> %s\n",
+                static_cast<long long>(result.steps), result.seconds, result.stop_reason.c_str(),
+                result.best_val_loss, result.final_val_loss, out_path.c_str());
+    if (!result_path.empty()) {
+      nlohmann::json summary = {{"dataset", data_path},
+                                {"dataset_id", info.id},
+                                {"checkpoint", out_path},
+                                {"steps", result.steps},
+                                {"seconds", result.seconds},
+                                {"stop_reason", result.stop_reason},
+                                {"best_val_loss", result.best_val_loss},
+                                {"final_val_loss", result.final_val_loss},
+                                {"parameter_count", result.model.parameterCount()},
+                                {"threads", config.threads},
+                                {"seed", config.seed},
+                                {"budget_steps", config.budget_steps},
+                                {"max_steps", config.max_steps}};
+      const std::filesystem::path path(result_path);
+      if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+      std::ofstream(result_path) << summary.dump(2) << "\n";
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "ftncfm_train: %s\n", error.what());
+    return 1;
+  }
+  return 0;
+}

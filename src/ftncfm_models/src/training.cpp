@@ -1,0 +1,396 @@
+#include "ftncfm_models/training.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "checkpoint_file.h"
+#include "ftncfm_core/malloc_tuning.h"
+#include "ftncfm_models/policy_net.h"
+#include "policy_model_io.h"
+
+namespace ftncfm::models {
+namespace {
+
+namespace F = torch::nn::functional;
+using Clock = std::chrono::steady_clock;
+
+constexpr char kStateKind[] = "training_state";
+// Seeds derived from TrainingConfig::seed, decorrelated from the weight initialization's.
+constexpr uint64_t kDataOrderStream = 0x9e3779b97f4a7c15ull;
+constexpr uint64_t kDropoutStream = 0xd1b54a32d192ed03ull;
+
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Everything besides the weights and AdamW that a resumed run needs to continue identically.
+struct LoopState {
+  int64_t step = 0;
+  std::mt19937_64 rng;        // data order and augmentation
+  std::vector<size_t> order;  // positions into train_indices, the current epoch's order
+  size_t cursor = 0;          // next position in `order`
+  double reference_val = std::numeric_limits<double>::infinity();  // convergence reference
+  int evals_without_improvement = 0;
+  double best_val = std::numeric_limits<double>::quiet_NaN();
+  double last_val = std::numeric_limits<double>::quiet_NaN();
+  double elapsed_seconds = 0.0;  // of earlier runs
+  std::vector<TrainingProgress> evaluations;
+};
+
+nlohmann::json progressJson(const TrainingProgress& p) {
+  return {{"step", p.step},
+          {"train_loss", p.train_loss},
+          {"val_loss", p.val_loss},
+          {"elapsed_seconds", p.elapsed_seconds}};
+}
+
+TrainingProgress progressFromJson(const nlohmann::json& j) {
+  TrainingProgress p;
+  p.step = j.at("step").get<int64_t>();
+  // NaN is written as null by nlohmann::json.
+  p.train_loss = j.at("train_loss").is_null() ? NAN : j.at("train_loss").get<double>();
+  p.val_loss = j.at("val_loss").is_null() ? NAN : j.at("val_loss").get<double>();
+  p.elapsed_seconds = j.at("elapsed_seconds").get<double>();
+  return p;
+}
+
+double numberOrNan(const nlohmann::json& j) { return j.is_null() ? NAN : j.get<double>(); }
+
+void saveTrainingState(const std::string& path, const TrainingConfig& config,
+                       const TrainingSet& set, const PolicyModel& model,
+                       const torch::optim::AdamW& optimizer, const LoopState& loop,
+                       double elapsed_seconds) {
+  std::ostringstream rng;
+  rng << loop.rng;
+  nlohmann::json evaluations = nlohmann::json::array();
+  for (const auto& e : loop.evaluations) evaluations.push_back(progressJson(e));
+  nlohmann::json header = {
+      {"model", modelHeader(model)},
+      {"training",
+       {{"step", loop.step},
+        {"seed", config.seed},
+        {"batch_size", config.batch_size},
+        {"learning_rate", config.learning_rate},
+        {"weight_decay", config.weight_decay},
+        {"augment_shift_pixels", config.augment_shift_pixels},
+        {"train_count", set.train_indices.size()},
+        {"rng", rng.str()},
+        {"order", loop.order},
+        {"cursor", loop.cursor},
+        {"reference_val",
+         std::isinf(loop.reference_val) ? nlohmann::json() : nlohmann::json(loop.reference_val)},
+        {"evals_without_improvement", loop.evals_without_improvement},
+        {"best_val", loop.best_val},
+        {"last_val", loop.last_val},
+        {"elapsed_seconds", elapsed_seconds},
+        {"evaluations", evaluations}}}};
+  torch::serialize::OutputArchive archive;
+  optimizer.save(archive);
+  std::ostringstream optimizer_bytes;
+  archive.save_to(optimizer_bytes);
+
+  CheckpointFile file;
+  file.kind = kStateKind;
+  file.version = kTrainingStateVersion;
+  file.header = header.dump();
+  file.blobs["weights"] = weightsBlob(model);
+  file.blobs["optimizer"] = optimizer_bytes.str();
+  file.blobs["torch_generator"] = globalGeneratorState();
+  writeCheckpointFile(path, file);
+}
+
+struct ResumedState {
+  PolicyModel model;
+  LoopState loop;
+  std::string optimizer;
+  std::string generator;
+};
+
+ResumedState loadTrainingState(const std::string& path, const TrainingConfig& config,
+                               const TrainingSet& set) {
+  const CheckpointFile file = readCheckpointFile(path, kStateKind, kTrainingStateVersion);
+  for (const char* blob : {"weights", "optimizer", "torch_generator"}) {
+    if (file.blobs.count(blob) == 0) {
+      throw std::runtime_error("training state '" + path + "' has no " + blob);
+    }
+  }
+  nlohmann::json header;
+  LoopState loop;
+  try {
+    header = nlohmann::json::parse(file.header);
+    const auto& t = header.at("training");
+    loop.step = t.at("step").get<int64_t>();
+    std::istringstream rng(t.at("rng").get<std::string>());
+    rng >> loop.rng;
+    if (!rng) throw std::invalid_argument("unreadable rng state");
+    t.at("order").get_to(loop.order);
+    t.at("cursor").get_to(loop.cursor);
+    loop.reference_val = t.at("reference_val").is_null() ? std::numeric_limits<double>::infinity()
+                                                         : t.at("reference_val").get<double>();
+    t.at("evals_without_improvement").get_to(loop.evals_without_improvement);
+    loop.best_val = numberOrNan(t.at("best_val"));
+    loop.last_val = numberOrNan(t.at("last_val"));
+    loop.elapsed_seconds = t.at("elapsed_seconds").get<double>();
+    for (const auto& e : t.at("evaluations")) loop.evaluations.push_back(progressFromJson(e));
+    if (t.at("batch_size").get<int>() != config.batch_size) {
+      throw std::invalid_argument("it was trained with batch_size " +
+                                  std::to_string(t.at("batch_size").get<int>()) + ", not " +
+                                  std::to_string(config.batch_size));
+    }
+    // These must match for the continuation to equal an uninterrupted run.
+    if (t.at("learning_rate").get<double>() != config.learning_rate ||
+        t.at("weight_decay").get<double>() != config.weight_decay ||
+        t.at("augment_shift_pixels").get<int>() != config.augment_shift_pixels) {
+      throw std::invalid_argument(
+          "it was trained with learning_rate " +
+          std::to_string(t.at("learning_rate").get<double>()) + ", weight_decay " +
+          std::to_string(t.at("weight_decay").get<double>()) + ", augment_shift_pixels " +
+          std::to_string(t.at("augment_shift_pixels").get<int>()) +
+          "; the new run must use the same");
+    }
+    if (t.at("train_count").get<size_t>() != set.train_indices.size() ||
+        loop.order.size() != set.train_indices.size() || loop.cursor > loop.order.size()) {
+      throw std::invalid_argument(
+          "it was trained on " + std::to_string(t.at("train_count").get<size_t>()) +
+          " samples, this training set has " + std::to_string(set.train_indices.size()));
+    }
+  } catch (const std::exception& error) {
+    throw std::runtime_error("cannot resume from training state '" + path + "': " + error.what());
+  }
+  PolicyModel model = modelFromHeader(header.at("model"), file.blobs.at("weights"), path);
+  auto requested = configJson(config.model), stored = configJson(model.config());
+  for (const char* derived : {"state_dim", "action_dim", "vocabulary_size"}) {
+    requested.erase(derived);
+    stored.erase(derived);
+  }
+  if (requested != stored) {
+    throw std::runtime_error("cannot resume from training state '" + path + "': its model config " +
+                             stored.dump() + " differs from " + requested.dump());
+  }
+  return {std::move(model), std::move(loop), file.blobs.at("optimizer"),
+          file.blobs.at("torch_generator")};
+}
+
+// Shifts every image by its own random offset in [-shift, shift]^2, repeating edge pixels.
+torch::Tensor shiftImages(const torch::Tensor& images, int shift, std::mt19937_64& rng) {
+  const int64_t n = images.size(0), h = images.size(2), w = images.size(3);
+  const auto padded =
+      F::pad(images, F::PadFuncOptions({shift, shift, shift, shift}).mode(torch::kReplicate));
+  std::uniform_int_distribution<int> offset(0, 2 * shift);
+  std::vector<torch::Tensor> crops;
+  crops.reserve(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) {
+    const int dx = offset(rng), dy = offset(rng);
+    crops.push_back(padded[i].narrow(1, dy, h).narrow(2, dx, w));
+  }
+  return torch::stack(crops);
+}
+
+double validationLoss(const PolicyModel& model, const TrainingSet& set) {
+  if (set.validation_data == nullptr || set.validation_indices.empty()) return NAN;
+  return model.loss(*set.validation_data, set.validation_indices);
+}
+
+void checkIndices(const Dataset* data, const std::vector<size_t>& indices, const char* what) {
+  if (data == nullptr) return;
+  for (size_t index : indices) {
+    if (index >= data->samples.size()) {
+      throw std::invalid_argument(std::string("training set: ") + what + " index " +
+                                  std::to_string(index) + " >= data set size " +
+                                  std::to_string(data->samples.size()));
+    }
+  }
+}
+
+}  // namespace
+
+void TrainingConfig::validate() const {
+  auto require = [](bool ok, const std::string& message) {
+    if (!ok) throw std::invalid_argument("TrainingConfig." + message);
+  };
+  require(threads > 0, "threads must be positive");
+  require(learning_rate > 0.0, "learning_rate must be positive");
+  require(weight_decay >= 0.0, "weight_decay must not be negative");
+  require(batch_size > 0, "batch_size must be positive");
+  require(eval_every > 0, "eval_every must be positive");
+  require(patience > 0, "patience must be positive");
+  require(min_relative_improvement >= 0.0 && min_relative_improvement < 1.0,
+          "min_relative_improvement must be in [0, 1)");
+  require(max_steps > 0, "max_steps must be positive");
+  require(budget_steps >= 0, "budget_steps must not be negative");
+  require(augment_shift_pixels >= 0, "augment_shift_pixels must not be negative");
+  require(log_every > 0, "log_every must be positive");
+  require(checkpoint_every >= 0, "checkpoint_every must not be negative");
+}
+
+TrainingSet TrainingSet::split(const Dataset& data) {
+  return {&data, data.train_indices, &data, data.validation_indices};
+}
+
+TrainingSet TrainingSet::all(const Dataset& train, const Dataset* validation) {
+  TrainingSet set;
+  set.train_data = &train;
+  set.train_indices.resize(train.samples.size());
+  std::iota(set.train_indices.begin(), set.train_indices.end(), size_t{0});
+  set.validation_data = validation;
+  if (validation != nullptr) set.validation_indices = validation->validation_indices;
+  return set;
+}
+
+int64_t guideBudgetSteps(int64_t standard_steps, double fraction) {
+  if (fraction <= 0.0) throw std::invalid_argument("guide budget fraction must be positive");
+  return std::max<int64_t>(1, std::llround(static_cast<double>(standard_steps) * fraction));
+}
+
+TrainingResult train(const Dataset& data, const TrainingConfig& config,
+                     const TrainingCallback& callback, const CancelToken* cancel) {
+  return train(TrainingSet::split(data), config, callback, cancel);
+}
+
+TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
+                     const TrainingCallback& callback, const CancelToken* cancel) {
+  config.validate();
+  if (set.train_data == nullptr || set.train_indices.empty()) {
+    throw std::invalid_argument("training set is empty");
+  }
+  checkIndices(set.train_data, set.train_indices, "train");
+  checkIndices(set.validation_data, set.validation_indices, "validation");
+  torch::set_num_threads(config.threads);
+  if (config.tune_malloc) tuneMallocForTorch();
+  const auto start = Clock::now();
+  const size_t train_count = set.train_indices.size();
+  const size_t batch_size = std::min(static_cast<size_t>(config.batch_size), train_count);
+  const int64_t total_steps = config.budget_steps > 0 ? config.budget_steps : config.max_steps;
+
+  std::optional<PolicyModel> model;
+  LoopState loop;
+  std::string optimizer_state;
+  if (!config.resume_from.empty()) {
+    ResumedState resumed = loadTrainingState(config.resume_from, config, set);
+    model.emplace(std::move(resumed.model));
+    loop = std::move(resumed.loop);
+    optimizer_state = std::move(resumed.optimizer);
+    setGlobalGeneratorState(resumed.generator);
+  } else {
+    model.emplace(
+        PolicyModel::forData(config.model, *set.train_data, set.train_indices, config.seed));
+    loop.rng.seed(config.seed ^ kDataOrderStream);
+    torch::manual_seed(config.seed ^ kDropoutStream);  // dropout, when the model has any
+    loop.order.resize(train_count);
+    std::iota(loop.order.begin(), loop.order.end(), size_t{0});
+    std::shuffle(loop.order.begin(), loop.order.end(), loop.rng);
+  }
+  PolicyNetImpl& net = model->net();
+  torch::optim::AdamW optimizer(
+      net.parameters(),
+      torch::optim::AdamWOptions(config.learning_rate).weight_decay(config.weight_decay));
+  if (!optimizer_state.empty()) {
+    torch::serialize::InputArchive archive;
+    std::istringstream stream(optimizer_state);
+    archive.load_from(stream);
+    optimizer.load(archive);
+  }
+  const BatchEncoder& encoder = model->encoder();
+  auto elapsed = [&] { return loop.elapsed_seconds + secondsSince(start); };
+  auto checkpoint = [&] {
+    if (!config.checkpoint_path.empty()) {
+      saveTrainingState(config.checkpoint_path, config, set, *model, optimizer, loop, elapsed());
+    }
+  };
+
+  std::string stop_reason = config.budget_steps > 0 ? "budget" : "step_cap";
+  double window_loss = 0.0, window_seconds = 0.0;
+  int64_t window_steps = 0;
+  std::vector<size_t> batch_indices(batch_size);
+  while (loop.step < total_steps) {
+    if (cancel != nullptr && cancel->cancelled()) {
+      checkpoint();  // the state after the last whole step, so a later run resumes from here
+      throw Cancelled();
+    }
+    const auto step_start = Clock::now();
+    if (loop.cursor + batch_size > train_count) {
+      std::shuffle(loop.order.begin(), loop.order.end(), loop.rng);
+      loop.cursor = 0;
+    }
+    for (size_t i = 0; i < batch_size; ++i) {
+      batch_indices[i] = set.train_indices[loop.order[loop.cursor + i]];
+    }
+    loop.cursor += batch_size;
+    Batch batch = encoder.encode(*set.train_data, batch_indices);
+    if (config.augment_shift_pixels > 0) {
+      batch.images = shiftImages(batch.images, config.augment_shift_pixels, loop.rng);
+    }
+    net.train();
+    optimizer.zero_grad();
+    const auto loss = net.loss(batch);
+    loss.backward();
+    optimizer.step();
+    net.eval();
+    ++loop.step;
+    window_loss += loss.item<double>();
+    window_seconds += secondsSince(step_start);
+    ++window_steps;
+
+    const bool evaluate = loop.step % config.eval_every == 0 || loop.step == total_steps;
+    const bool report = evaluate || loop.step % config.log_every == 0;
+    TrainingProgress progress;
+    if (evaluate) {
+      progress.val_loss = validationLoss(*model, set);
+      if (!std::isnan(progress.val_loss)) {
+        loop.last_val = progress.val_loss;
+        if (std::isnan(loop.best_val) || progress.val_loss < loop.best_val) {
+          loop.best_val = progress.val_loss;
+        }
+        if (progress.val_loss < loop.reference_val * (1.0 - config.min_relative_improvement)) {
+          loop.reference_val = progress.val_loss;
+          loop.evals_without_improvement = 0;
+        } else {
+          ++loop.evals_without_improvement;
+        }
+      }
+    }
+    if (report) {
+      progress.step = loop.step;
+      progress.total_steps = total_steps;
+      progress.train_loss = window_loss / static_cast<double>(window_steps);
+      progress.learning_rate = config.learning_rate;
+      progress.samples_per_second =
+          static_cast<double>(window_steps * static_cast<int64_t>(batch_size)) / window_seconds;
+      progress.elapsed_seconds = elapsed();
+      window_loss = window_seconds = 0.0;
+      window_steps = 0;
+      if (evaluate) loop.evaluations.push_back(progress);
+      if (config.print_progress) {
+        std::printf(
+            "[train] step %lld/%lld  loss %.5f  val %.5f  lr %.2g  %.0f samples/s  %.1f s\n",
+            static_cast<long long>(progress.step), static_cast<long long>(total_steps),
+            progress.train_loss, progress.val_loss, progress.learning_rate,
+            progress.samples_per_second, progress.elapsed_seconds);
+        std::fflush(stdout);
+      }
+    }
+    const bool converged =
+        config.budget_steps == 0 && loop.evals_without_improvement >= config.patience;
+    if (config.checkpoint_every > 0 && loop.step % config.checkpoint_every == 0) checkpoint();
+    if (report && callback) callback(progress);
+    if (converged) {
+      stop_reason = "converged";
+      break;
+    }
+  }
+  checkpoint();
+  const double seconds = elapsed();
+  return TrainingResult{
+      std::move(*model),          loop.step, seconds, stop_reason, loop.best_val, loop.last_val,
+      std::move(loop.evaluations)};
+}
+
+}  // namespace ftncfm::models

@@ -1,0 +1,214 @@
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "ftncfm_core/test_support/temp_dir.h"
+#include "ftncfm_models/test_support/tiny_model.h"
+#include "ftncfm_models/training.h"
+
+namespace ftncfm::models {
+namespace {
+
+class TrainingTest : public ::testing::Test {
+ protected:
+  std::string path(const std::string& name) const { return directory_.file(name); }
+
+  static TrainingConfig tinyConfig() {
+    TrainingConfig config;
+    config.model = test::tinyModelConfig();
+    config.batch_size = 16;
+    config.learning_rate = 3e-3;
+    config.print_progress = false;
+    config.log_every = 5;
+    config.eval_every = 5;
+    return config;
+  }
+
+  test::TempDir directory_{"training", test::TempDir::kPerTest};
+};
+
+// 16 samples: 4 scenes with 4 colored blocks each, one sample per block with the instruction
+// naming it. State and gripper are the same everywhere, so the action (the step to the named
+// block) is only predictable from the instruction word together with the image.
+Dataset groundingSet() {
+  const char* names[4] = {"red", "green", "blue", "yellow"};
+  const uint8_t rgb[4][3] = {{220, 30, 30}, {30, 200, 40}, {40, 60, 230}, {230, 210, 30}};
+  std::mt19937 rng(3);
+  Dataset data;
+  data.state_names = {"gripper_x", "gripper_y"};
+  data.action_names = {"dx", "dy"};
+  data.control_rate_hz = 10.0;
+  for (uint32_t scene = 0; scene < 4; ++scene) {
+    Image image;
+    image.width = image.height = 16;
+    image.rgb.assign(16 * 16 * 3, 110);
+    std::vector<int> cells = {0, 1, 2, 3, 4, 5, 6, 7, 8};  // a 3x3 grid of 5x5-pixel cells
+    std::shuffle(cells.begin(), cells.end(), rng);
+    std::vector<std::pair<int, int>> corners;
+    for (int c = 0; c < 4; ++c) {
+      const int x0 = 1 + 5 * (cells[c] % 3), y0 = 1 + 5 * (cells[c] / 3);
+      corners.emplace_back(x0, y0);
+      for (int y = y0; y < y0 + 3; ++y) {
+        for (int x = x0; x < x0 + 3; ++x) std::copy_n(rgb[c], 3, image.pixel(x, y));
+      }
+    }
+    for (uint32_t c = 0; c < 4; ++c) {
+      Sample sample;
+      sample.id = {"grounding.bag", scene, c};
+      sample.obs.image = image;
+      sample.obs.instruction = std::string("push the ") + names[c] + " block";
+      sample.task = sample.obs.instruction;
+      sample.obs.state = {0.5f, 0.5f};
+      sample.action = {(corners[c].first + 1) / 16.f - 0.5f, (corners[c].second + 1) / 16.f - 0.5f};
+      data.train_indices.push_back(data.samples.size());
+      data.samples.push_back(std::move(sample));
+    }
+  }
+  return data;
+}
+
+TEST_F(TrainingTest, PolicyOverfitsATinySetByGroundingTheInstruction) {
+  const Dataset data = groundingSet();
+  ASSERT_EQ(data.train_indices.size(), 16u);
+  auto config = tinyConfig();
+  config.budget_steps = 200;
+  config.eval_every = 200;
+  config.learning_rate = 5e-3;
+  const auto before = PolicyModel::forData(config.model, data, data.train_indices, config.seed);
+  const double initial = before.loss(data, data.train_indices);
+  const auto result = train(data, config);
+  const double final_loss = result.model.loss(data, data.train_indices);
+  EXPECT_EQ(result.steps, 200);
+  EXPECT_EQ(result.stop_reason, "budget");
+  EXPECT_GT(initial, 0.3);
+  EXPECT_LT(final_loss, 0.01) << "initial " << initial;
+  EXPECT_TRUE(std::isnan(result.final_val_loss));  // no validation split
+}
+
+TEST_F(TrainingTest, ResumeFromCheckpointIsBitwiseExact) {
+  const Dataset data = test::tinyDataset(6, 8, 1);  // 40 training samples: the order reshuffles
+  auto config = tinyConfig();
+  config.budget_steps = 12;
+  config.augment_shift_pixels = 1;  // draws from the loop's RNG
+  config.model.dropout = 0.1;       // draws from torch's generator
+  const auto uninterrupted = train(data, config);
+
+  auto first = config;
+  first.checkpoint_path = path("state.ckpt");
+  first.checkpoint_every = 5;
+  CancelToken cancel;
+  EXPECT_THROW(train(
+                   data, first,
+                   [&](const TrainingProgress& p) {
+                     if (p.step == 5) cancel.cancel();
+                   },
+                   &cancel),
+               Cancelled);
+  // Disturb the global RNG in between, as other work in the process would.
+  (void)PolicyModel::forData(config.model, data, data.train_indices, 1234);
+
+  auto second = config;
+  second.resume_from = path("state.ckpt");
+  const auto resumed = train(data, second);
+  EXPECT_EQ(resumed.steps, 12);
+  EXPECT_EQ(resumed.model.flatParameters(), uninterrupted.model.flatParameters());
+  EXPECT_EQ(resumed.final_val_loss, uninterrupted.final_val_loss);
+  ASSERT_EQ(resumed.evaluations.size(), uninterrupted.evaluations.size());
+  for (size_t i = 0; i < resumed.evaluations.size(); ++i) {
+    EXPECT_EQ(resumed.evaluations[i].val_loss, uninterrupted.evaluations[i].val_loss);
+  }
+}
+
+TEST_F(TrainingTest, SameSeedSameResultOtherSeedDiffers) {
+  const Dataset data = test::tinyDataset(4, 6, 1);
+  auto config = tinyConfig();
+  config.budget_steps = 6;
+  config.augment_shift_pixels = 1;
+  const auto a = train(data, config);
+  const auto b = train(data, config);
+  config.seed = 2;
+  const auto c = train(data, config);
+  EXPECT_EQ(a.model.flatParameters(), b.model.flatParameters());
+  EXPECT_EQ(a.final_val_loss, b.final_val_loss);
+  EXPECT_NE(a.model.flatParameters(), c.model.flatParameters());
+}
+
+TEST_F(TrainingTest, StopsByTheConvergenceRuleAndReportsProgress) {
+  const Dataset data = test::tinyDataset(4, 6, 1);
+  auto config = tinyConfig();
+  config.max_steps = 400;
+  config.eval_every = 2;
+  config.patience = 2;
+  config.min_relative_improvement = 0.9;  // demands a 10x drop per evaluation: stops early
+  std::vector<TrainingProgress> reports;
+  const auto result = train(data, config, [&](const TrainingProgress& p) { reports.push_back(p); });
+  EXPECT_EQ(result.stop_reason, "converged");
+  // The first evaluation sets the reference; two without a 90 % drop end the run at step 6.
+  EXPECT_EQ(result.steps, 6);
+  ASSERT_EQ(result.evaluations.size(), 3u);
+  EXPECT_GT(result.seconds, 0.0);
+  EXPECT_TRUE(std::isfinite(result.best_val_loss));
+  ASSERT_FALSE(reports.empty());
+  EXPECT_EQ(reports.back().step, 6);
+  EXPECT_EQ(reports.back().total_steps, 400);
+  EXPECT_DOUBLE_EQ(reports.back().learning_rate, 3e-3);
+  EXPECT_GT(reports.back().samples_per_second, 0.0);
+  EXPECT_TRUE(std::isfinite(reports.back().train_loss));
+  EXPECT_TRUE(std::isfinite(reports.back().val_loss));
+
+  config.max_steps = 8;
+  config.min_relative_improvement = 0.0;
+  config.patience = 100;
+  EXPECT_EQ(train(data, config).stop_reason, "step_cap");
+}
+
+TEST_F(TrainingTest, TrainsOnASubsetValidatedOnAnotherDataSet) {
+  const Dataset real = test::tinyDataset(4, 6, 1);
+  const Dataset coreset = test::tinyDataset(2, 2, 0, 5);
+  auto config = tinyConfig();
+  config.budget_steps = 3;
+  const auto result = train(TrainingSet::all(coreset, &real), config);
+  EXPECT_TRUE(std::isfinite(result.final_val_loss));
+  EXPECT_DOUBLE_EQ(result.final_val_loss, result.model.loss(real, real.validation_indices));
+  EXPECT_EQ(guideBudgetSteps(1000), 100);
+  EXPECT_EQ(guideBudgetSteps(3), 1);
+}
+
+TEST_F(TrainingTest, RejectsMismatchedResumeAndBadConfig) {
+  const Dataset data = test::tinyDataset(4, 6, 1);
+  auto config = tinyConfig();
+  config.budget_steps = 2;
+  config.checkpoint_path = path("state.ckpt");
+  const auto result = train(data, config);
+  result.model.save(path("policy.ckpt"));
+
+  auto resume = tinyConfig();
+  resume.resume_from = path("policy.ckpt");  // a policy, not a training state
+  EXPECT_THROW(train(data, resume), std::runtime_error);
+  resume.resume_from = path("state.ckpt");
+  resume.batch_size = 8;
+  try {
+    train(data, resume);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("batch_size"), std::string::npos) << error.what();
+  }
+  resume.batch_size = 16;
+  resume.learning_rate = 1e-3;
+  try {
+    train(data, resume);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("learning_rate"), std::string::npos) << error.what();
+  }
+  auto bad = tinyConfig();
+  bad.patience = 0;
+  EXPECT_THROW(train(data, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ftncfm::models

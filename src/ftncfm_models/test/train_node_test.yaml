@@ -1,0 +1,15 @@
+# train_node under test/train_node.test: the tiny model of test::tinyModelConfig(kFixtureModelWidth) (the
+# test checks that the node's checkpoints have that architecture) and short reporting intervals.
+image_size: 16
+cnn_channels: [8, 16]
+d_model: 16
+heads: 2
+layers: 1
+feedforward: 32
+action_hidden: 16
+max_tokens: 6
+batch: 16
+eval_every: 10
+log_every: 5
+checkpoint_every: 0
+threads: 1
