@@ -11,7 +11,7 @@
 
 int main() {
   ftncfm::ingest::IngestParams ingest;
-  ingest.validate();
+  ingest.set("joint_names", {"j0,j1"});
   ftncfm::models::ModelConfig model;
   model.action_dim = 4;
   model.vocabulary_size = 8;
