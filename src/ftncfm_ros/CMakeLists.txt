@@ -28,6 +28,8 @@ install(TARGETS ftncfm_ros
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_conversions test/test_conversions.cpp)
-  target_link_libraries(test_conversions ftncfm_ros gtest_main)
+  foreach(test_name test_conversions test_parameter)
+    catkin_add_gtest(${test_name} test/${test_name}.cpp)
+    target_link_libraries(${test_name} ftncfm_ros gtest_main)
+  endforeach()
 endif()
