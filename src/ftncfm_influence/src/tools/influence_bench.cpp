@@ -70,6 +70,19 @@ int main(int argc, char** argv) {
   int guide_threads = 2;
   int repeats = 5;
   uint64_t seed = 0;
+  const char* usage =
+      "usage: influence_bench [--threads 1] [--dataset data/demo.ftds] [--guide CKPT |\n"
+      "  --full-data docs/results/full_data.json | --standard-steps N] [--guide-threads 2]\n"
+      "  [--repeats 5] [--seed 0] [--work-dir /tmp/influence_bench]\n"
+      "  [--python src/ftncfm_influence/src/tools] [--out docs/results/influence_bench.json]\n"
+      "Times Stage 1 (s_val, scoring) on the guide model against the Python port, same threads.\n";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << usage;  // and nothing else: no guide trained, no results touched
+      return 0;
+    }
+  }
   for (int i = 1; i < argc; i += 2) {
     const std::string arg = argv[i];
     if (i + 1 >= argc) {
@@ -100,7 +113,7 @@ int main(int argc, char** argv) {
     else if (arg == "--python")
       python_dir = value;
     else {
-      std::cerr << "influence_bench: unknown argument " << arg << "\n";
+      std::cerr << "influence_bench: unknown argument " << arg << "\n" << usage;
       return 2;
     }
   }

@@ -109,6 +109,22 @@ int main(int argc, char** argv) {
       generate(argv[2], std::stoull(argv[3]), std::stoi(argv[4]), std::stoi(argv[5]));
       return 0;
     }
+    const std::string usage =
+        "usage: ingest_bench [--sizes 0.25,1,2 (GB)] [--width 640] [--height 480] [--dir /tmp]\n"
+        "                    [--out docs/results/ingest_bench.json]\n"
+        "Writes synthetic bags of each size under --dir, times ingesting each in a child process\n"
+        "(throughput, peak RSS) and writes the rows to --out.\n";
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--help" || arg == "-h") {
+        std::cout << usage;  // and nothing else: no bag written, no results touched
+        return 0;
+      }
+    }
+    if ((argc - 1) % 2 != 0) {
+      std::cerr << "ingest_bench: every option takes a value\n" << usage;
+      return 2;
+    }
     std::vector<double> sizes = {0.25, 1.0, 2.0};
     int width = 640, height = 480;
     std::string dir = "/tmp", out = "docs/results/ingest_bench.json";
@@ -127,7 +143,7 @@ int main(int argc, char** argv) {
       } else if (arg == "--out") {
         out = value;
       } else {
-        std::cerr << "unknown option " << arg << "\n";
+        std::cerr << "ingest_bench: unknown option " << arg << "\n" << usage;
         return 2;
       }
     }
