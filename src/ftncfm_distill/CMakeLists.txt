@@ -5,17 +5,22 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_models)
 find_package(Torch REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Torch for packages that use this one: its include dirs and plain library names (TORCH_LIBRARIES
+# holds generator expressions, which catkin's pkg-config export cannot carry).
+set(torch_export_INCLUDE_DIRS ${TORCH_INCLUDE_DIRS})
+set(torch_export_LIBRARIES torch c10)
 
-# The library depends on LibTorch only. Torch is not exported through catkin (its imported
-# targets do not survive catkin's config files): a package that uses ftncfm_distill calls
-# find_package(Torch) itself and links the target `ftncfm_distill` by name (one CMake tree under
-# catkin_make), as with ftncfm_core's models.
+# ftncfm_distill: the NCFM library, LibTorch only (no ROS, no ftncfm types).
+# ftncfm_coreset: the pipeline around it: the guide-encoder feature network (ftncfm_models), real
+# task data from a data set and stage-1 weights, the selection baselines.
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ftncfm_distill)
+  LIBRARIES ftncfm_distill ftncfm_coreset
+  CATKIN_DEPENDS ftncfm_core ftncfm_models
+  DEPENDS torch_export)
 
 # Only the .cpp files that need tensors include ATen/torch; torch::nn and torch::optim are
 # confined to sampling_network.cpp and distiller.cpp.
@@ -37,6 +42,18 @@ add_library(ftncfm_distill
 target_include_directories(ftncfm_distill PUBLIC include)
 target_link_libraries(ftncfm_distill PUBLIC ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 
+# Only guide_features.cpp includes <torch/torch.h> (via policy_net.h); the rest use ATen or nothing.
+add_library(ftncfm_coreset
+  src/guide_features.cpp
+  src/sample_weights.cpp
+  src/real_data.cpp
+  src/selection.cpp)
+target_include_directories(ftncfm_coreset PUBLIC include)
+target_include_directories(ftncfm_coreset SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(ftncfm_coreset PUBLIC ftncfm_distill ${catkin_LIBRARIES}
+  PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(ftncfm_coreset ${catkin_EXPORTED_TARGETS})
+
 # The Python reference of the same loss and loop (Debian's python3-torch), run by the bench and
 # the parity test.
 set(NCFM_REFERENCE_PY ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/ncfm_reference.py)
@@ -45,7 +62,7 @@ add_executable(distill_bench src/tools/distill_bench.cpp)
 target_link_libraries(distill_bench ftncfm_distill nlohmann_json::nlohmann_json)
 target_compile_definitions(distill_bench PRIVATE NCFM_REFERENCE_PY="${NCFM_REFERENCE_PY}")
 
-install(TARGETS ftncfm_distill
+install(TARGETS ftncfm_distill ftncfm_coreset
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -70,4 +87,11 @@ if(CATKIN_ENABLE_TESTING)
                         gtest_main)
   target_compile_definitions(test_python_reference PRIVATE
                              NCFM_REFERENCE_PY="${NCFM_REFERENCE_PY}")
+
+  # The pipeline around the library, on ftncfm_models' tiny fixture (its test_support headers come
+  # with catkin_INCLUDE_DIRS in the devel space).
+  catkin_add_gtest(test_coreset_parts test/test_coreset_parts.cpp)
+  target_link_libraries(test_coreset_parts ftncfm_coreset nlohmann_json::nlohmann_json gtest_main)
+  catkin_add_gtest(test_guide_features test/test_guide_features.cpp)
+  target_link_libraries(test_guide_features ftncfm_coreset gtest_main)
 endif()

@@ -7,6 +7,9 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- ftncfm_coreset: data sets and the guide model. -->
+  <depend>ftncfm_core</depend>
+  <depend>ftncfm_models</depend>
   <!-- The ROS-free distillation library (LibTorch from Debian's libtorch-dev). -->
   <depend>libtorch-dev</depend>
   <build_depend>nlohmann-json3-dev</build_depend>

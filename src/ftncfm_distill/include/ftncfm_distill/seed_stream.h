@@ -12,6 +12,8 @@ enum class SeedStream : uint64_t {
   kIteration = 1,  // index = iteration: noise for psi, real and synthetic minibatches
   kInit = 2,       // index = task: the synthetic set's initialization
   kPsiInit = 3,    // index = 0: psi's initial weights
+  kPermuteWeights = 4,  // index = task: random_weights' permutation of p within the task
+  kSelection = 5,       // index = task: the random baseline's subset of real samples
 };
 
 // splitmix64 of the run seed, the stream and the index (the same function as ncfm_reference.py).
