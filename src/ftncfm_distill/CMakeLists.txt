@@ -15,8 +15,8 @@ set(torch_export_LIBRARIES torch c10)
 
 # ftncfm_distill: the NCFM library, LibTorch only (no ROS, no ftncfm types).
 # ftncfm_coreset: the pipeline around it: the guide-encoder feature network (ftncfm_models), real
-# task data from a data set and stage-1 weights, the selection baselines, the coreset bag (rosbag)
-# and manifest. Interfaces stay ROS-free.
+# task data from a data set cache and stage-1 weights, the selection baselines, the coreset bag
+# (rosbag) and manifest, and the job the command-line tool runs. Interfaces stay ROS-free.
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ftncfm_distill ftncfm_coreset
@@ -50,12 +50,17 @@ add_library(ftncfm_coreset
   src/real_data.cpp
   src/selection.cpp
   src/coreset_bag.cpp
-  src/coreset_export.cpp)
+  src/coreset_export.cpp
+  src/coreset_job.cpp)
 target_include_directories(ftncfm_coreset PUBLIC include)
 target_include_directories(ftncfm_coreset SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(ftncfm_coreset PUBLIC ftncfm_distill ${catkin_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(ftncfm_coreset ${catkin_EXPORTED_TARGETS})
+
+add_executable(ftncfm_distill_cli src/tools/distill_main.cpp)
+set_target_properties(ftncfm_distill_cli PROPERTIES OUTPUT_NAME ftncfm_distill)
+target_link_libraries(ftncfm_distill_cli ftncfm_coreset)
 
 # The Python reference of the same loss and loop (Debian's python3-torch), run by the bench and
 # the parity test.
@@ -70,6 +75,7 @@ install(TARGETS ftncfm_distill ftncfm_coreset
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS distill_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ftncfm_distill_cli RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(PROGRAMS src/tools/ncfm_reference.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
@@ -103,4 +109,9 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_coreset_export SYSTEM PRIVATE ${ftncfm_ingest_INCLUDE_DIRS})
   target_link_libraries(test_coreset_export ftncfm_coreset ${ftncfm_ingest_LIBRARIES}
                         nlohmann_json::nlohmann_json gtest_main)
+  catkin_add_gtest(test_distill_cli test/test_distill_cli.cpp)
+  target_link_libraries(test_distill_cli ftncfm_coreset nlohmann_json::nlohmann_json gtest_main)
+  target_compile_definitions(test_distill_cli PRIVATE
+                             DISTILL_CLI="$<TARGET_FILE:ftncfm_distill_cli>")
+  add_dependencies(test_distill_cli ftncfm_distill_cli)
 endif()

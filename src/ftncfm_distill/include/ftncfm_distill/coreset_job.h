@@ -1,0 +1,64 @@
+// One coreset from files to files, for the command-line tool (and the node to come): a data set
+// cache, a guide checkpoint and optionally a stage-1 weights file in; <out>/coreset.bag and
+// <out>/manifest.json out. Five methods (issue 12), all at the same per-task budgets
+// (taskBudgets over the training split):
+//   ftncfm          NCFM with p from the weights (samplingProbabilities per task)
+//   uniform_ncfm    NCFM with uniform p
+//   random_weights  NCFM with the weights' p permuted within each task (seeded)
+//   random          a seeded random subset of real training samples
+//   topk            the real training samples with the highest Score_base per task
+// Torch-free interface.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ftncfm_distill/distill_params.h"
+
+namespace ftncfm {
+namespace distill {
+
+struct CoresetJobSpec {
+  std::string dataset_path;  // data set cache (required)
+  std::string guide_path;    // guide checkpoint (required by the NCFM methods)
+  std::string weights_path;  // influence results (required by ftncfm, random_weights, topk)
+  std::string weight_field = "base_score";
+  double gamma = 0.05;  // uniform floor of the weights-to-probabilities mapping
+  std::string method = "ftncfm";
+  std::string out_dir;  // required
+  int threads = 1;
+  DistillParams params;  // ratio, seed, max_iterations, ... (NCFM); ratio and seed for all
+};
+
+const std::vector<std::string>& coresetMethods();
+bool isNcfmMethod(const std::string& method);
+
+// Every check that needs no heavy work (method, ratio, sizes, files present, weights present when
+// the method needs them); throws std::invalid_argument with the reason.
+void validate(const CoresetJobSpec& spec);
+
+struct CoresetJobResult {
+  std::string bag_path;
+  std::string manifest_path;
+  int64_t samples = 0;
+  std::vector<int64_t> budgets;
+  std::string status;  // iteration_cap, plateau or selection
+  int64_t iterations = 0;
+  double final_loss = 0.0;
+};
+
+struct CoresetJobCallbacks {
+  std::function<void(const std::string& stage)> stage;  // "load", "features", "distill", "export"
+  // After every NCFM iteration: done, cap, loss, eta seconds (< 0 unknown).
+  std::function<void(int64_t, int64_t, double, double)> iteration;
+  std::function<bool()> cancelled;  // NCFM only; a cancelled run exports nothing
+};
+
+// validate(spec), then the work. Throws std::runtime_error on unreadable inputs and on a cancelled
+// run (nothing is exported then).
+CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallbacks& callbacks = {});
+
+}  // namespace distill
+}  // namespace ftncfm

@@ -1,0 +1,195 @@
+#include "ftncfm_distill/coreset_job.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "ftncfm_core/checksum.h"
+#include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_distill/coreset_export.h"
+#include "ftncfm_distill/distiller.h"
+#include "ftncfm_distill/guide_features.h"
+#include "ftncfm_distill/real_data.h"
+#include "ftncfm_distill/sample_weights.h"
+#include "ftncfm_distill/selection.h"
+#include "ftncfm_distill/task_budgets.h"
+#include "ftncfm_models/policy_model.h"
+
+namespace ftncfm {
+namespace distill {
+namespace {
+
+constexpr const char* kBagBasename = "coreset";
+
+bool needsWeights(const std::string& method) {
+  return method == "ftncfm" || method == "random_weights" || method == "topk";
+}
+
+void requireFile(const std::string& what, const std::string& path) {
+  if (path.empty()) throw std::invalid_argument(what + " is not given");
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw std::invalid_argument(what + " '" + path + "' does not exist or is not a file");
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& coresetMethods() {
+  static const std::vector<std::string> methods = {"ftncfm", "random", "topk", "uniform_ncfm",
+                                                   "random_weights"};
+  return methods;
+}
+
+bool isNcfmMethod(const std::string& method) {
+  return method == "ftncfm" || method == "uniform_ncfm" || method == "random_weights";
+}
+
+void validate(const CoresetJobSpec& spec) {
+  const auto& methods = coresetMethods();
+  if (std::find(methods.begin(), methods.end(), spec.method) == methods.end()) {
+    throw std::invalid_argument("unknown method '" + spec.method +
+                                "' (expected ftncfm, random, topk, uniform_ncfm or random_weights)");
+  }
+  if (!(spec.params.ratio > 0.0 && spec.params.ratio <= 1.0)) {
+    throw std::invalid_argument("ratio must lie in (0, 1], got " + std::to_string(spec.params.ratio));
+  }
+  if (spec.threads <= 0) throw std::invalid_argument("threads must be positive");
+  if (!(spec.gamma >= 0.0 && spec.gamma <= 1.0)) {
+    throw std::invalid_argument("gamma must lie in [0, 1], got " + std::to_string(spec.gamma));
+  }
+  if (spec.weight_field != "base_score" && spec.weight_field != "refined_weight") {
+    throw std::invalid_argument("unknown weight field '" + spec.weight_field +
+                                "' (expected base_score or refined_weight)");
+  }
+  if (spec.out_dir.empty()) throw std::invalid_argument("output directory is not given");
+  requireFile("data set", spec.dataset_path);
+  if (isNcfmMethod(spec.method)) {
+    requireFile("guide checkpoint", spec.guide_path);
+    validate(spec.params);
+  } else if (!spec.guide_path.empty()) {
+    requireFile("guide checkpoint", spec.guide_path);
+  }
+  if (needsWeights(spec.method)) {
+    if (spec.weights_path.empty()) {
+      throw std::invalid_argument("method " + spec.method + " needs a weights file (--weights)");
+    }
+    requireFile("weights file", spec.weights_path);
+  } else if (!spec.weights_path.empty()) {
+    requireFile("weights file", spec.weights_path);
+  }
+}
+
+CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallbacks& callbacks) {
+  validate(spec);
+  const auto stage = [&](const char* name) {
+    if (callbacks.stage) callbacks.stage(name);
+  };
+  stage("load");
+  models::setTorchThreads(spec.threads);
+  DatasetCacheInfo info;
+  const Dataset data = loadDatasetCache(spec.dataset_path, &info);
+  std::unique_ptr<SampleWeights> weights;
+  if (!spec.weights_path.empty()) {
+    weights = std::make_unique<SampleWeights>(readSampleWeights(spec.weights_path, spec.weight_field));
+  }
+  std::unique_ptr<models::PolicyModel> model;
+  if (!spec.guide_path.empty()) {
+    model = std::make_unique<models::PolicyModel>(models::PolicyModel::load(spec.guide_path));
+  }
+
+  RealDataOptions options;
+  if (model) {
+    options.image_width = model->config().image_width;
+    options.image_height = model->config().image_height;
+  } else {
+    if (data.samples.empty()) throw std::runtime_error("data set " + spec.dataset_path + " is empty");
+    options.image_width = data.samples.front().obs.image.width;
+    options.image_height = data.samples.front().obs.image.height;
+  }
+  options.weights = weights.get();
+  options.gamma = spec.gamma;
+  options.seed = spec.params.seed;
+  options.weighting = spec.method == "ftncfm"           ? RealWeighting::kWeights
+                      : spec.method == "random_weights" ? RealWeighting::kPermuted
+                                                        : RealWeighting::kUniform;
+  RealTaskSet real = buildRealTasks(data, options, info.id);
+  const std::vector<int64_t> budgets = taskBudgets(real.counts(), spec.params.ratio);
+
+  CoresetManifest manifest;
+  manifest.method = spec.method;
+  manifest.ratio = spec.params.ratio;
+  manifest.seed = spec.params.seed;
+  manifest.dataset_path = spec.dataset_path;
+  manifest.dataset_id = info.id;
+  manifest.model_path = spec.guide_path;
+  manifest.model_id = spec.guide_path.empty() ? "" : fileChecksum(spec.guide_path);
+  manifest.weights_path = spec.weights_path;
+  manifest.weight_field = weights ? spec.weight_field : "";
+  manifest.gamma = weights ? spec.gamma : 0.0;
+  for (const auto& task : real.tasks) {
+    manifest.tasks.push_back(task.task);
+    manifest.real_samples += task.size();
+  }
+  manifest.budgets = budgets;
+
+  Coreset coreset;
+  CoresetJobResult result;
+  if (isNcfmMethod(spec.method)) {
+    if (model->config().state_dim != static_cast<int>(data.state_names.size()) &&
+        !data.state_names.empty()) {
+      throw std::runtime_error("guide '" + spec.guide_path + "' was made for " +
+                               std::to_string(model->config().state_dim) +
+                               " state dimensions, data set '" + spec.dataset_path + "' has " +
+                               std::to_string(data.state_names.size()));
+    }
+    std::vector<std::string> instructions;
+    for (const auto& task : real.tasks) instructions.push_back(task.instruction);
+    GuideFeatures network(std::move(*model), instructions, spec.params.device);
+    model.reset();
+    stage("features");
+    computeRealFeatures(real, network, spec.params.feature_chunk);
+    stage("distill");
+    DistillCallbacks distill_callbacks;
+    if (callbacks.iteration) {
+      distill_callbacks.progress = [&](const DistillProgress& p) {
+        callbacks.iteration(p.iteration, p.max_iterations, p.loss, p.eta_seconds);
+      };
+    }
+    distill_callbacks.cancelled = callbacks.cancelled;
+    const DistillResult distilled = distill(network, real.tasks, spec.params, distill_callbacks);
+    if (distilled.status == DistillStatus::kCancelled) {
+      throw std::runtime_error("distillation cancelled after " +
+                               std::to_string(distilled.iterations) +
+                               " iterations; no coreset written");
+    }
+    coreset = coresetFromDistilled(distilled.tasks, real, kBagBasename);
+    manifest.params_json = paramsJson(spec.params);
+    manifest.status = toString(distilled.status);
+    manifest.iterations = distilled.iterations;
+    manifest.final_loss = distilled.final_loss;
+  } else {
+    std::vector<std::vector<int64_t>> rows;
+    if (spec.method == "random") {
+      rows = selectRandom(real.counts(), budgets, spec.params.seed);
+    } else {
+      rows = selectTopK(real.weights, budgets);
+    }
+    coreset = coresetFromSelection(data, real, rows, kBagBasename);
+    manifest.status = "selection";
+  }
+  stage("export");
+  exportCoreset(spec.out_dir, kBagBasename, coreset, data.state_names, manifest);
+  result.bag_path = spec.out_dir + "/" + kBagBasename + ".bag";
+  result.manifest_path = spec.out_dir + "/manifest.json";
+  result.samples = static_cast<int64_t>(coreset.samples.size());
+  result.budgets = budgets;
+  result.status = manifest.status;
+  result.iterations = manifest.iterations;
+  result.final_loss = manifest.final_loss;
+  return result;
+}
+
+}  // namespace distill
+}  // namespace ftncfm

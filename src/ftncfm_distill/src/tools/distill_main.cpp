@@ -1,0 +1,185 @@
+// ftncfm_distill: one coreset from a data set cache (stage 3, issue 12) for scripts.
+//   ftncfm_distill --dataset CACHE --guide CKPT [--weights influence.json] --method M --ratio 0.05
+//                  --out DIR [--seed N] [--iterations N] [--threads N] ...
+// Prints a progress line to stderr; exit 0 on success, 2 on bad arguments (before any work),
+// 1 when the work fails.
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "ftncfm_distill/coreset_job.h"
+
+namespace {
+
+using ftncfm::distill::CoresetJobSpec;
+
+const char* kUsage = R"(usage: ftncfm_distill --dataset CACHE --method METHOD --out DIR [options]
+
+Makes a coreset of the data set's training split: DIR/coreset.bag (the recorded bag layout, one
+one-step episode per sample, readable by ftncfm_ingest) and DIR/manifest.json.
+
+methods (all at the same per-task budgets, round(ratio * N) split over tasks, at least 1 each):
+  ftncfm          influence-weighted NCFM, p from --weights (needs --guide, --weights)
+  uniform_ncfm    NCFM with uniform weights (needs --guide)
+  random_weights  NCFM with the weights' p permuted within each task (needs --guide, --weights)
+  random          a seeded random subset of real training samples
+  topk            the real training samples with the highest Score_base per task (needs --weights)
+
+options:
+  --dataset CACHE        data set cache (from ftncfm_ingest)
+  --guide CKPT           guide policy checkpoint: the frozen feature network of NCFM
+  --weights FILE         stage-1 influence results JSON
+  --weight-field NAME    base_score (default) or refined_weight
+  --gamma G              uniform floor of the weights' probabilities (default 0.05)
+  --method METHOD        see above (default ftncfm)
+  --ratio R              synthetic / real samples, in (0, 1] (default 0.05)
+  --out DIR              output directory (created)
+  --seed N               every random choice (default 42)
+  --iterations N         NCFM iteration cap (default 1000)
+  --frequencies K        NCFM frequencies per iteration (default 1024)
+  --synthetic-batch N    NCFM synthetic minibatch per task (default 32)
+  --real-side SIDE       weighted (default) or sampled
+  --plateau-window N     plateau rule window, 0 = off (default 100)
+  --checkpoint PATH      NCFM checkpoint (resumed when it exists)
+  --device DEV           cpu (default), cuda, cuda:1
+  --threads N            torch threads (default 1)
+  --help                 this text; nothing is done
+)";
+
+[[noreturn]] void usageError(const std::string& message) {
+  std::cerr << "ftncfm_distill: " << message << "\n(--help lists the options)\n";
+  std::exit(2);
+}
+
+double toDouble(const std::string& name, const std::string& text) {
+  try {
+    size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(value)) throw std::invalid_argument("");
+    return value;
+  } catch (const std::exception&) {
+    usageError(name + " needs a number, got '" + text + "'");
+  }
+}
+
+long long toInteger(const std::string& name, const std::string& text) {
+  try {
+    size_t used = 0;
+    const long long value = std::stoll(text, &used);
+    if (used != text.size()) throw std::invalid_argument("");
+    return value;
+  } catch (const std::exception&) {
+    usageError(name + " needs an integer, got '" + text + "'");
+  }
+}
+
+CoresetJobSpec parse(int argc, char** argv) {
+  CoresetJobSpec spec;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0) usageError("unexpected argument '" + arg + "'");
+    if (i + 1 >= argc) usageError(arg + " needs a value");
+    const std::string value = argv[++i];
+    if (arg == "--dataset") {
+      spec.dataset_path = value;
+    } else if (arg == "--guide") {
+      spec.guide_path = value;
+    } else if (arg == "--weights") {
+      spec.weights_path = value;
+    } else if (arg == "--weight-field") {
+      spec.weight_field = value;
+    } else if (arg == "--gamma") {
+      spec.gamma = toDouble(arg, value);
+    } else if (arg == "--method") {
+      spec.method = value;
+    } else if (arg == "--ratio") {
+      spec.params.ratio = toDouble(arg, value);
+    } else if (arg == "--out") {
+      spec.out_dir = value;
+    } else if (arg == "--seed") {
+      const long long seed = toInteger(arg, value);
+      if (seed < 0) usageError("--seed must be >= 0");
+      spec.params.seed = static_cast<uint64_t>(seed);
+    } else if (arg == "--iterations") {
+      spec.params.max_iterations = toInteger(arg, value);
+      if (spec.params.max_iterations <= 0) usageError("--iterations must be positive");
+    } else if (arg == "--frequencies") {
+      spec.params.psi.frequencies = toInteger(arg, value);
+    } else if (arg == "--synthetic-batch") {
+      spec.params.synthetic_batch = toInteger(arg, value);
+    } else if (arg == "--real-side") {
+      try {
+        spec.params.real_side = ftncfm::distill::parseRealSide(value);
+      } catch (const std::exception& error) {
+        usageError(error.what());
+      }
+    } else if (arg == "--plateau-window") {
+      spec.params.plateau_window = toInteger(arg, value);
+    } else if (arg == "--checkpoint") {
+      spec.params.checkpoint_path = value;
+    } else if (arg == "--device") {
+      spec.params.device = value;
+    } else if (arg == "--threads") {
+      const long long threads = toInteger(arg, value);
+      if (threads <= 0 || threads > 1024) usageError("--threads must be positive");
+      spec.threads = static_cast<int>(threads);
+    } else {
+      usageError("unknown option '" + arg + "'");
+    }
+  }
+  try {
+    ftncfm::distill::validate(spec);
+  } catch (const std::invalid_argument& error) {
+    usageError(error.what());
+  }
+  return spec;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const CoresetJobSpec spec = parse(argc, argv);
+  ftncfm::distill::CoresetJobCallbacks callbacks;
+  callbacks.stage = [](const std::string& stage) {
+    std::cerr << "ftncfm_distill: " << stage << "\n";
+  };
+  const int64_t cap = spec.params.max_iterations;
+  const int64_t every = std::max<int64_t>(1, cap / 100);
+  callbacks.iteration = [every](int64_t done, int64_t total, double loss, double eta) {
+    if (done % every != 0 && done != total) return;
+    std::ostringstream line;
+    line << "iteration " << done << "/" << total << "  loss " << std::fixed << std::setprecision(6)
+         << loss << "  eta ";
+    if (eta < 0) {
+      line << "?";
+    } else {
+      line << std::lround(eta) << " s";
+    }
+    std::cerr << line.str() << "\n";
+  };
+  try {
+    const auto result = ftncfm::distill::runCoresetJob(spec, callbacks);
+    std::string budgets;
+    for (int64_t b : result.budgets) budgets += (budgets.empty() ? "" : ",") + std::to_string(b);
+    std::cout << "coreset " << spec.method << ": " << result.samples << " samples (budgets "
+              << budgets << "), " << result.status;
+    if (result.iterations > 0) std::cout << " after " << result.iterations << " iterations";
+    std::cout << "\nbag " << result.bag_path << "\nmanifest " << result.manifest_path << "\n";
+    return 0;
+  } catch (const std::exception& error) {
+    std::cerr << "ftncfm_distill: " << error.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,145 @@
+// The ftncfm_distill command on the tiny fixture: every --method writes the budgeted number of
+// samples; --help and bad arguments do no work.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/test_support/temp_dir.h"
+#include "ftncfm_distill/task_budgets.h"
+#include "ftncfm_models/test_support/tiny_model.h"
+#include "weights_fixture.h"
+
+namespace ftncfm::distill {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+class DistillCliTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new ftncfm::test::TempDir("distill_cli");
+    files_ = ftncfm::test::writeModelFixture(dir_->str());
+    const Dataset data = loadDatasetCache(files_.dataset_path);
+    weights_ = dir_->file("influence.json");
+    test::writeWeightsFile(weights_, data, datasetId(data), test::testScore);
+    std::map<std::string, int64_t> counts;
+    for (size_t i : data.train_indices) ++counts[data.samples[i].task];
+    for (const auto& [task, count] : counts) {
+      tasks_.push_back(task);
+      counts_.push_back(count);
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static CliRun run(const std::string& arguments) {
+    const std::string log = dir_->file("cli.log");
+    const std::string command = std::string(DISTILL_CLI) + " " + arguments + " > " + log + " 2>&1";
+    CliRun result;
+    const int raw = std::system(command.c_str());
+    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    result.output = text.str();
+    return result;
+  }
+
+  static std::string common() {
+    return "--dataset " + files_.dataset_path + " --guide " + files_.model_path +
+           " --iterations 3 --frequencies 64 --threads 1 --seed 5";
+  }
+
+  static ftncfm::test::TempDir* dir_;
+  static ftncfm::test::ModelFixtureFiles files_;
+  static std::string weights_;
+  static std::vector<std::string> tasks_;
+  static std::vector<int64_t> counts_;
+};
+
+ftncfm::test::TempDir* DistillCliTest::dir_ = nullptr;
+ftncfm::test::ModelFixtureFiles DistillCliTest::files_;
+std::string DistillCliTest::weights_;
+std::vector<std::string> DistillCliTest::tasks_;
+std::vector<int64_t> DistillCliTest::counts_;
+
+TEST_F(DistillCliTest, EveryMethodWritesTheBudgetedSampleCount) {
+  const std::vector<int64_t> budgets = taskBudgets(counts_, 0.2);
+  ASSERT_EQ(budgets, (std::vector<int64_t>{4, 3}));  // round(0.2 * 36) = 7, largest remainder
+  for (const std::string method : {"ftncfm", "random", "topk", "uniform_ncfm", "random_weights"}) {
+    SCOPED_TRACE(method);
+    const std::string out = dir_->file("out_" + method);
+    const CliRun r = run(common() + " --weights " + weights_ + " --method " + method +
+                      " --ratio 0.2 --out " + out);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("coreset " + method + ": 7 samples"), std::string::npos) << r.output;
+    ASSERT_TRUE(fs::is_regular_file(out + "/coreset.bag"));
+    std::ifstream in(out + "/manifest.json");
+    const nlohmann::json manifest = nlohmann::json::parse(in);
+    EXPECT_EQ(manifest.at("method"), method);
+    EXPECT_EQ(manifest.at("budgets").get<std::vector<int64_t>>(), budgets);
+    EXPECT_EQ(manifest.at("tasks").get<std::vector<std::string>>(), tasks_);
+    ASSERT_EQ(manifest.at("sample_count"), 7);
+    std::map<std::string, int64_t> per_task;
+    for (const auto& sample : manifest.at("samples")) ++per_task[sample.at("task")];
+    EXPECT_EQ(per_task[tasks_[0]], budgets[0]);
+    EXPECT_EQ(per_task[tasks_[1]], budgets[1]);
+    const bool ncfm = method.find("ncfm") != std::string::npos || method == "random_weights";
+    EXPECT_EQ(manifest.at("status"), ncfm ? "iteration_cap" : "selection");
+    if (ncfm) {
+      EXPECT_EQ(manifest.at("iterations"), 3);
+      EXPECT_NE(r.output.find("iteration 3/3"), std::string::npos) << r.output;
+    }
+  }
+  // topk keeps each task's highest Score_base first.
+  std::ifstream in(dir_->file("out_topk") + "/manifest.json");
+  const nlohmann::json topk = nlohmann::json::parse(in);
+  const auto& samples = topk.at("samples");
+  EXPECT_GE(samples[0].at("weight").get<double>(), samples[1].at("weight").get<double>());
+  // Uniform NCFM needs no weights file.
+  const CliRun uniform =
+      run(common() + " --method uniform_ncfm --ratio 0.2 --out " + dir_->file("out_plain"));
+  EXPECT_EQ(uniform.status, 0) << uniform.output;
+}
+
+TEST_F(DistillCliTest, HelpAndBadArgumentsDoNoWork) {
+  const std::string out = dir_->file("never");
+  const CliRun help = run("--help --out " + out);
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.output.find("usage: ftncfm_distill"), std::string::npos);
+  const std::map<std::string, std::string> bad = {
+      {" --method ftncfm --weights " + weights_ + " --ratio 0", "ratio must lie in (0, 1]"},
+      {" --method ftncfm --weights " + weights_ + " --ratio 1.5", "ratio must lie in (0, 1]"},
+      {" --method best --ratio 0.1", "unknown method 'best'"},
+      {" --method topk --ratio 0.1", "needs a weights file"},
+      {" --method ftncfm --weights /nonexistent/influence.json", "weights file '/nonexistent"},
+      {" --method random --ratio abc", "--ratio needs a number"},
+      {" --method random --frobnicate 1", "unknown option '--frobnicate'"},
+  };
+  for (const auto& [arguments, reason] : bad) {
+    SCOPED_TRACE(arguments);
+    const CliRun r = run(common() + arguments + " --out " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(reason), std::string::npos) << r.output;
+  }
+  const CliRun missing = run("--dataset /nonexistent.ftncfmds --method random --out " + out);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.output.find("data set '/nonexistent.ftncfmds' does not exist"),
+            std::string::npos)
+      << missing.output;
+  EXPECT_FALSE(fs::exists(out)) << "a refused command made its output directory";
+}
+
+}  // namespace
+}  // namespace ftncfm::distill
