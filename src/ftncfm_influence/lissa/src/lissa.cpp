@@ -93,7 +93,7 @@ LissaResult resolveLissaScale(const RegressionProblem& problem,
   if (need_max) {
     if (!(r.lambda_max > 0.0)) {
       throw std::invalid_argument(
-          "lissa: estimated lambdaMax(H) = " + std::to_string(r.lambda_max) +
+          "lissa: estimated lambda_max(H) = " + std::to_string(r.lambda_max) +
           " is not positive: the Hessian vanishes on the probe batch; give "
           "LissaParams.scale explicitly");
     }

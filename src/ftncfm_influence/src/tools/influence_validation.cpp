@@ -248,7 +248,7 @@ int main(int argc, char** argv) {
         {"minibatch", lissa.minibatch_size},
         {"repeats", lissa.repeats},
         {"scale", checks.scale},
-        {"scale_rule", "auto: 1.5 x lambdaMax (20 power iterations on 256 samples)"},
+        {"scale_rule", "auto: 1.5 x lambda_max (20 power iterations on 256 samples)"},
         {"lambda_max", checks.lambda_max},
         {"effective_damping", checks.effective_damping},
         {"lissa_final_residual", checks.lissa_final_residual},

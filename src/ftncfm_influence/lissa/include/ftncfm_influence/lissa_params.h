@@ -23,7 +23,7 @@ struct LissaParams {
   double damping = 0.01;           // d, dimensionless; effective damping = d * s
   int64_t minibatch_size = 32;     // samples per H_j; >= training set size means full-batch H
   int64_t repeats = 1;             // R, independent recursions averaged
-  double scale = 0.0;              // s; 0 = auto: scale_margin * lambdaMax(H)
+  double scale = 0.0;              // s; 0 = auto: scale_margin * lambda_max(H)
   double scale_margin = 1.5;       // auto scale: minibatch H_j may exceed the full-batch lambda_max
   int64_t power_iterations = 20;   // max power-iteration steps per eigenvalue estimate
   int64_t power_batch_size = 256;  // samples of the Hessian that power iteration probes
