@@ -86,10 +86,24 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
   const auto stage = [&](const char* name) {
     if (callbacks.stage) callbacks.stage(name);
   };
+  // The output directory first, so an unwritable one fails before the work, not after it.
+  std::error_code created;
+  std::filesystem::create_directories(spec.out_dir, created);
+  if (created || !std::filesystem::is_directory(spec.out_dir)) {
+    throw std::runtime_error("cannot create output directory " + spec.out_dir +
+                             (created ? ": " + created.message() : ""));
+  }
   stage("load");
   models::setTorchThreads(spec.threads);
   DatasetCacheInfo info;
-  const Dataset data = loadDatasetCache(spec.dataset_path, &info);
+  Dataset data = loadDatasetCache(spec.dataset_path, &info);
+  // The bag names the state entries; a data set without names cannot be exported.
+  if (!data.samples.empty() && data.samples.front().obs.state.size() != data.state_names.size()) {
+    throw std::runtime_error("data set " + spec.dataset_path + " has " +
+                             std::to_string(data.samples.front().obs.state.size()) +
+                             " state entries but " + std::to_string(data.state_names.size()) +
+                             " state names; the coreset bag needs one name per entry");
+  }
   std::unique_ptr<SampleWeights> weights;
   if (!spec.weights_path.empty()) {
     weights = std::make_unique<SampleWeights>(readSampleWeights(spec.weights_path, spec.weight_field));
@@ -115,6 +129,9 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
                       : spec.method == "random_weights" ? RealWeighting::kPermuted
                                                         : RealWeighting::kUniform;
   RealTaskSet real = buildRealTasks(data, options, info.id);
+  // NCFM needs only the task tensors from here on: drop the recorded samples (their images are
+  // the largest part of the data set).
+  if (isNcfmMethod(spec.method)) std::vector<Sample>().swap(data.samples);
   const std::vector<int64_t> budgets = taskBudgets(real.counts(), spec.params.ratio);
 
   CoresetManifest manifest;

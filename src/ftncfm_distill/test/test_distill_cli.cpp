@@ -141,5 +141,32 @@ TEST_F(DistillCliTest, HelpAndBadArgumentsDoNoWork) {
   EXPECT_FALSE(fs::exists(out)) << "a refused command made its output directory";
 }
 
+TEST_F(DistillCliTest, ProblemsFoundAfterLoadingFailBeforeTheWork) {
+  // A data set whose states have no names cannot become a bag: refused before distilling.
+  Dataset data = loadDatasetCache(files_.dataset_path);
+  data.state_names.clear();
+  const std::string unnamed = dir_->file("unnamed.ftncfmds");
+  saveDatasetCache(data, unnamed);
+  const CliRun r = run("--dataset " + unnamed + " --guide " + files_.model_path +
+                       " --method uniform_ncfm --ratio 0.2 --out " + dir_->file("unnamed"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("2 state entries but 0 state names"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("iteration"), std::string::npos) << r.output;
+  // Weights computed on another data set are refused by id.
+  const std::string foreign = dir_->file("foreign.json");
+  test::writeWeightsFile(foreign, data, "0123456789abcdef", test::testScore);
+  const CliRun w = run(common() + " --weights " + foreign + " --method ftncfm --ratio 0.2 --out " +
+                       dir_->file("foreign"));
+  EXPECT_EQ(w.status, 1) << w.output;
+  EXPECT_NE(w.output.find("was computed on data set 0123456789abcdef"), std::string::npos)
+      << w.output;
+  // An output directory that cannot be made.
+  std::ofstream(dir_->file("a_file")) << "x";
+  const CliRun o = run(common() + " --method uniform_ncfm --ratio 0.2 --out " +
+                       dir_->file("a_file") + "/sub");
+  EXPECT_EQ(o.status, 1) << o.output;
+  EXPECT_NE(o.output.find("cannot create output directory"), std::string::npos) << o.output;
+}
+
 }  // namespace
 }  // namespace ftncfm::distill
