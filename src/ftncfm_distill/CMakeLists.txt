@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_models rosbag sensor_msgs std_msgs)
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ingest ftncfm_models)
 find_package(Torch REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # Torch for packages that use this one: its include dirs and plain library names (TORCH_LIBRARIES
@@ -15,12 +15,13 @@ set(torch_export_LIBRARIES torch c10)
 
 # ftncfm_distill: the NCFM library, LibTorch only (no ROS, no ftncfm types).
 # ftncfm_coreset: the pipeline around it: the guide-encoder feature network (ftncfm_models), real
-# task data from a data set cache and stage-1 weights, the selection baselines, the coreset bag
-# (rosbag) and manifest, and the job the command-line tool runs. Interfaces stay ROS-free.
+# task data from a data set cache and stage-1 weights, the selection baselines, the coreset export
+# (the bag through ftncfm_ingest's sample-bag writer, and the manifest) and the job the
+# command-line tool runs. Interfaces stay ROS-free.
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ftncfm_distill ftncfm_coreset
-  CATKIN_DEPENDS ftncfm_core ftncfm_models rosbag sensor_msgs std_msgs
+  CATKIN_DEPENDS ftncfm_core ftncfm_ingest ftncfm_models
   DEPENDS torch_export)
 
 # Only the .cpp files that need tensors include ATen/torch; torch::nn and torch::optim are
@@ -49,7 +50,6 @@ add_library(ftncfm_coreset
   src/sample_weights.cpp
   src/real_data.cpp
   src/selection.cpp
-  src/coreset_bag.cpp
   src/coreset_export.cpp
   src/coreset_job.cpp)
 target_include_directories(ftncfm_coreset PUBLIC include)
@@ -98,17 +98,13 @@ if(CATKIN_ENABLE_TESTING)
                              NCFM_REFERENCE_PY="${NCFM_REFERENCE_PY}")
 
   # The pipeline around the library, on ftncfm_models' tiny fixture (its test_support headers come
-  # with catkin_INCLUDE_DIRS in the devel space) and, for the bag round trip, ftncfm_ingest (a
-  # test_depend, so catkin configures it first).
-  find_package(ftncfm_ingest REQUIRED)
+  # with catkin_INCLUDE_DIRS in the devel space); the bag round trip reads with ftncfm_ingest.
   catkin_add_gtest(test_coreset_parts test/test_coreset_parts.cpp)
   target_link_libraries(test_coreset_parts ftncfm_coreset nlohmann_json::nlohmann_json gtest_main)
   catkin_add_gtest(test_guide_features test/test_guide_features.cpp)
   target_link_libraries(test_guide_features ftncfm_coreset gtest_main)
   catkin_add_gtest(test_coreset_export test/test_coreset_export.cpp)
-  target_include_directories(test_coreset_export SYSTEM PRIVATE ${ftncfm_ingest_INCLUDE_DIRS})
-  target_link_libraries(test_coreset_export ftncfm_coreset ${ftncfm_ingest_LIBRARIES}
-                        nlohmann_json::nlohmann_json gtest_main)
+  target_link_libraries(test_coreset_export ftncfm_coreset nlohmann_json::nlohmann_json gtest_main)
   catkin_add_gtest(test_distill_cli test/test_distill_cli.cpp)
   target_link_libraries(test_distill_cli ftncfm_coreset nlohmann_json::nlohmann_json gtest_main)
   target_compile_definitions(test_distill_cli PRIVATE

@@ -7,19 +7,15 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
-  <!-- ftncfm_coreset: data sets, the guide model, the coreset bag. -->
+  <!-- ftncfm_coreset: data sets, the coreset bag (ingest's sample-bag writer), the guide model. -->
   <depend>ftncfm_core</depend>
+  <depend>ftncfm_ingest</depend>
   <depend>ftncfm_models</depend>
-  <depend>rosbag</depend>
-  <depend>sensor_msgs</depend>
-  <depend>std_msgs</depend>
   <!-- The ROS-free distillation library (LibTorch from Debian's libtorch-dev). -->
   <depend>libtorch-dev</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <!-- The bench runs src/tools/ncfm_reference.py on Debian's python3-torch. -->
   <exec_depend>python3-torch</exec_depend>
-  <!-- The coreset bag round trip reads the bag back with the project's ingest. -->
-  <test_depend>ftncfm_ingest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-torch</test_depend>
 </package>

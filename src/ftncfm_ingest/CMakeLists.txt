@@ -9,8 +9,9 @@ find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ros roscpp rosbag sen
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 
-# ftncfm_ingest: bags -> ftncfm::Dataset (a ROS-free interface, rosbag inside) and the recorded-layout
-# writer the tests and benches fake bags with. ftncfm_ingest_ros: parameters from ROS and the node.
+# ftncfm_ingest: bags -> ftncfm::Dataset (a ROS-free interface, rosbag inside), the recorded-layout
+# writer the tests and benches fake bags with, and the writer of samples as a recorded-layout bag
+# (the coreset export). ftncfm_ingest_ros: parameters from ROS and the node.
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ftncfm_ingest ftncfm_ingest_ros
@@ -25,7 +26,8 @@ add_library(ftncfm_ingest
   src/stream_sync.cpp
   src/task_resolver.cpp
   src/validation_split.cpp
-  src/synthetic_bag.cpp)
+  src/synthetic_bag.cpp
+  src/sample_bag_writer.cpp)
 target_include_directories(ftncfm_ingest PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_ingest SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
@@ -58,7 +60,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(test_name test_ingest_parts test_bag_ingest)
+  foreach(test_name test_ingest_parts test_bag_ingest test_sample_bag_writer)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     # The tests encode images themselves (cv::imencode) to feed the decoder.
     target_include_directories(${test_name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

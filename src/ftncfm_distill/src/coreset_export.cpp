@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "ftncfm_distill/atomic_file.h"
-#include "ftncfm_distill/coreset_bag.h"
+#include "ftncfm_ingest/sample_bag_writer.h"
 
 namespace ftncfm {
 namespace distill {
@@ -169,7 +169,9 @@ void exportCoreset(const std::string& dir, const std::string& bag_basename, cons
   }
   manifest.samples = coreset.entries;
   manifest.bag = bag_basename + ".bag";
-  writeCoresetBag(dir + "/" + manifest.bag, coreset.samples, state_names);
+  ingest::SampleBagOptions options;
+  options.callerid = "/ftncfm_distill";
+  ingest::writeSampleBag(dir + "/" + manifest.bag, coreset.samples, state_names, options);
   writeFileAtomically(dir + "/manifest.json", manifestJson(manifest));
 }
 

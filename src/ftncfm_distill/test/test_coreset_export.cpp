@@ -11,7 +11,6 @@
 
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_core/test_support/temp_dir.h"
-#include "ftncfm_distill/coreset_bag.h"
 #include "ftncfm_distill/coreset_export.h"
 #include "ftncfm_distill/real_data.h"
 #include "ftncfm_distill/sample_weights.h"
@@ -201,15 +200,18 @@ TEST_F(CoresetExportTest, SelectedRealSamplesRoundTripExactly) {
 }
 
 TEST_F(CoresetExportTest, BadInputsAreRefusedAndLeaveNothing) {
-  const std::string path = dir_.file("bad/coreset.bag");
-  EXPECT_THROW(writeCoresetBag(path, {}, data_.state_names), std::invalid_argument);
-  std::vector<Sample> samples = {data_.samples[0]};
-  samples[0].obs.state.push_back(1.0f);
-  EXPECT_THROW(writeCoresetBag(path, samples, data_.state_names), std::invalid_argument);
-  samples = {data_.samples[0]};
-  samples[0].obs.instruction.clear();
-  EXPECT_THROW(writeCoresetBag(path, samples, data_.state_names), std::invalid_argument);
-  EXPECT_FALSE(fs::exists(path));
+  // The bag writer's refusals (tested in ftncfm_ingest) leave neither a bag nor a manifest.
+  const std::string out = dir_.file("bad");
+  EXPECT_THROW(exportCoreset(out, "coreset", Coreset{}, data_.state_names, CoresetManifest{}),
+               std::invalid_argument);
+  Coreset wrong = coresetFromSelection(data_, real_, {{0}, {}}, "coreset");
+  wrong.samples[0].obs.state.push_back(1.0f);
+  EXPECT_THROW(exportCoreset(out, "coreset", wrong, data_.state_names, CoresetManifest{}),
+               std::invalid_argument);
+  EXPECT_THROW(exportCoreset(out, "a/b", wrong, data_.state_names, CoresetManifest{}),
+               std::invalid_argument);
+  EXPECT_FALSE(fs::exists(out + "/coreset.bag"));
+  EXPECT_FALSE(fs::exists(out + "/manifest.json"));
   // A cancelled run has no nearest samples: no coreset.
   std::vector<DistilledTask> tasks = synthetic({2});
   tasks[0].nearest_rows.clear();

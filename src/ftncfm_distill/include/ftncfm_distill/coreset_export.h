@@ -1,4 +1,5 @@
-// A coreset on disk: the bag (coreset_bag.h) plus a manifest JSON, from either a distilled
+// A coreset on disk: the bag (ftncfm_ingest/sample_bag_writer.h: one one-step episode per sample in
+// the recorded layout) plus a manifest JSON, from either a distilled
 // synthetic set or a selection of real samples. Images are quantized to rgb8 (round(255 x)), so a
 // pixel comes back from the bag within 1/255 (half of it, in fact) of the synthetic tensor.
 #pragma once

@@ -1,4 +1,4 @@
-#include "ftncfm_distill/coreset_bag.h"
+#include "ftncfm_ingest/sample_bag_writer.h"
 
 #include <rosbag/bag.h>
 #include <sensor_msgs/Image.h>
@@ -13,8 +13,7 @@
 
 #include "ftncfm_core/bag_layout.h"
 
-namespace ftncfm {
-namespace distill {
+namespace ftncfm::ingest {
 namespace {
 
 std_msgs::String text(const std::string& s) {
@@ -25,21 +24,21 @@ std_msgs::String text(const std::string& s) {
 
 // Connection header that makes `rosbag play` re-publish the topic latched, as the recorder writes
 // /task and /instruction (rosbag takes a given header as the whole connection header).
-boost::shared_ptr<ros::M_string> latchedStringHeader() {
+boost::shared_ptr<ros::M_string> latchedStringHeader(const std::string& callerid) {
   auto header = boost::make_shared<ros::M_string>();
   (*header)["type"] = ros::message_traits::datatype<std_msgs::String>();
   (*header)["md5sum"] = ros::message_traits::md5sum<std_msgs::String>();
   (*header)["message_definition"] = ros::message_traits::definition<std_msgs::String>();
-  (*header)["callerid"] = "/ftncfm_distill";
+  (*header)["callerid"] = callerid;
   (*header)["latching"] = "1";
   return header;
 }
 
 void check(const std::vector<Sample>& samples, const std::vector<std::string>& state_names) {
-  if (samples.empty()) throw std::invalid_argument("coreset bag: no samples");
+  if (samples.empty()) throw std::invalid_argument("sample bag: no samples");
   for (size_t k = 0; k < samples.size(); ++k) {
     const Sample& s = samples[k];
-    const std::string where = "coreset bag: sample " + std::to_string(k);
+    const std::string where = "sample bag: sample " + std::to_string(k);
     if (s.task.empty()) throw std::invalid_argument(where + " has no task");
     if (s.obs.instruction.empty()) throw std::invalid_argument(where + " has no instruction");
     if (s.obs.state.size() != state_names.size()) {
@@ -66,12 +65,12 @@ rosbag::compression::CompressionType compressionOf(const std::string& name) {
 
 }  // namespace
 
-void writeCoresetBag(const std::string& path, const std::vector<Sample>& samples,
-                     const std::vector<std::string>& state_names, const CoresetBagOptions& options) {
+void writeSampleBag(const std::string& path, const std::vector<Sample>& samples,
+                    const std::vector<std::string>& state_names, const SampleBagOptions& options) {
   check(samples, state_names);
   const auto compression = compressionOf(options.compression);
   if (!(options.episode_gap_s > 0.0) || !(options.start_s > 0.0)) {
-    throw std::invalid_argument("coreset bag: start and episode gap must be positive");
+    throw std::invalid_argument("sample bag: start and episode gap must be positive");
   }
   namespace fs = std::filesystem;
   const fs::path target(path);
@@ -88,8 +87,9 @@ void writeCoresetBag(const std::string& path, const std::vector<Sample>& samples
       const auto index = static_cast<uint32_t>(k);
       const ros::Time t(options.start_s + static_cast<double>(k) * options.episode_gap_s);
       bag.write(bag_layout::kEpisodeTopic, t, text(bag_layout::episodeStartMarker(index)));
-      bag.write(bag_layout::kTaskTopic, t, text(s.task), latchedStringHeader());
-      bag.write(bag_layout::kInstructionTopic, t, text(s.obs.instruction), latchedStringHeader());
+      const auto latched = latchedStringHeader(options.callerid);
+      bag.write(bag_layout::kTaskTopic, t, text(s.task), latched);
+      bag.write(bag_layout::kInstructionTopic, t, text(s.obs.instruction), latched);
 
       std_msgs::Header header;
       header.stamp = t;
@@ -123,9 +123,8 @@ void writeCoresetBag(const std::string& path, const std::vector<Sample>& samples
   } catch (const std::exception& error) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
-    throw std::runtime_error("cannot write coreset bag " + path + ": " + error.what());
+    throw std::runtime_error("cannot write bag " + path + ": " + error.what());
   }
 }
 
-}  // namespace distill
-}  // namespace ftncfm
+}  // namespace ftncfm::ingest
