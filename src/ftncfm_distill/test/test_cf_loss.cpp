@@ -1,4 +1,4 @@
-// The characteristic-function loss (SPEC Stage 3; issue 12 "Loss tests").
+// The characteristic-function loss (docs/algorithm.md, Stage 3; issue 12 "Loss tests").
 #include <ATen/ATen.h>
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,5 @@
-// The sampling network psi (SPEC Stage 3): architecture, range, seeded initialization, state.
+// The sampling network psi (docs/algorithm.md, Stage 3): architecture, range, seeded
+// initialization, state.
 #include <ATen/ATen.h>
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>

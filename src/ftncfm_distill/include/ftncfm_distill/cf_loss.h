@@ -1,5 +1,5 @@
 // The characteristic-function loss of NCFM with the real side weighted by sampling probabilities
-// (SPEC, Stage 3). Features are L2-normalized; CF(t) = E[exp(i t^T h)]; per frequency
+// (docs/algorithm.md, Stage 3). Features are L2-normalized; CF(t) = E[exp(i t^T h)]; per frequency
 //   amp = (|CF_r| - |CF_s|)^2,  pha = 2 (|CF_r| |CF_s| - Re_r Re_s - Im_r Im_s)  (clamped below),
 //   loss = mean_k sqrt(alpha amp_k + beta pha_k).
 // ATen only (no torch::nn), differentiable in the features and the frequencies.

@@ -1,5 +1,6 @@
-// Every parameter of stage 3 (SPEC, "Stage 3: influence-weighted NCFM"), with its default.
-// Torch-free, so nodes and tools can read and print parameters without compiling LibTorch headers.
+// Every parameter of stage 3 (docs/algorithm.md, "Stage 3: influence-weighted NCFM"), with its
+// default. Torch-free, so nodes and tools can read and print parameters without compiling LibTorch
+// headers.
 #pragma once
 
 #include <cstdint>
@@ -23,7 +24,8 @@ enum class PsiNorm {
 
 // How the learnable synthetic tensors start.
 enum class SyntheticInit {
-  kRealByP,   // copies of real samples drawn by p without replacement (the SPEC default)
+  kRealByP,   // copies of real samples drawn by p without replacement (the docs/algorithm.md
+              // default)
   kGaussian,  // images N(0.5, init_noise_std) clamped to [0, 1]; states and actions N(mean, std) of
               // the task's real samples (per dimension)
 };
@@ -45,7 +47,7 @@ struct ScheduleParams {
 // The characteristic-function loss (NCFM reference): mean_k sqrt(alpha amp_k + beta pha_k).
 struct CfLossParams {
   double alpha = 0.5;  // weight of the amplitude term
-  double beta = 0.5;   // weight of the phase term (SPEC's beta_p)
+  double beta = 0.5;   // weight of the phase term (docs/algorithm.md's beta_p)
   double phase_clamp =
       1e-12;  // pha is clamped below at this (float round-off makes it slightly < 0)
 };

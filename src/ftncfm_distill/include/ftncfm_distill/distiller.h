@@ -1,7 +1,7 @@
-// The minmax loop of influence-weighted NCFM (SPEC, Stage 3): per iteration one descent step on the
-// synthetic tensors (AdamW) and one ascent step on the sampling network psi (SGD with momentum),
-// each with its own schedule; a plateau rule or the iteration cap stops it; checkpoints resume it
-// bit-exactly; progress and cancel let a node wrap it.
+// The minmax loop of influence-weighted NCFM (docs/algorithm.md, Stage 3): per iteration one
+// descent step on the synthetic tensors (AdamW) and one ascent step on the sampling network psi
+// (SGD with momentum), each with its own schedule; a plateau rule or the iteration cap stops it;
+// checkpoints resume it bit-exactly; progress and cancel let a node wrap it.
 #pragma once
 
 #include <ATen/core/Tensor.h>

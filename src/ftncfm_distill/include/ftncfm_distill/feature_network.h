@@ -1,6 +1,7 @@
-// The frozen feature network h = Phi(V, L, S, A) = [e ; normalized A] (SPEC, Representation): the
-// guide model's encoder by default. Distillation calls it on real samples (once) and on synthetic
-// minibatches (every iteration); gradients flow to its inputs, never into its parameters.
+// The frozen feature network h = Phi(V, L, S, A) = [e ; normalized A] (docs/algorithm.md,
+// Representation): the guide model's encoder by default. Distillation calls it on real samples
+// (once) and on synthetic minibatches (every iteration); gradients flow to its inputs, never into
+// its parameters.
 #pragma once
 
 #include <ATen/core/Tensor.h>

@@ -22,8 +22,8 @@ struct RealTaskData {
   at::Tensor images;
   at::Tensor states;
   at::Tensor actions;
-  // Sampling probabilities p [N] (SPEC, "Weights to sampling probabilities"), >= 0, not all 0;
-  // renormalized within the task (the characteristic function is matched per task).
+  // Sampling probabilities p [N] (docs/algorithm.md, "Weights to sampling probabilities"), >= 0,
+  // not all 0; renormalized within the task (the characteristic function is matched per task).
   at::Tensor probabilities;
   // Stable sample ids ("bag/episode/step"), N of them.
   std::vector<std::string> ids;

@@ -23,7 +23,7 @@ struct SampleWeights {
 // std::invalid_argument on a field other than base_score or refined_weight.
 SampleWeights readSampleWeights(const std::string& path, const std::string& field = "base_score");
 
-// The default mapping of one group of N weights (stage 3 applies it per task, see README_ncfm.md):
+// The default mapping of one group of N weights (stage 3 applies it per task, see docs/distill.md):
 //   p_i = max(w_i, 0) / sum_j max(w_j, 0)      (uniform 1/N when every w_j <= 0)
 //   p_i <- (1 - gamma) p_i + gamma / N
 // Sums to 1; every p_i >= gamma / N. Throws std::invalid_argument on gamma outside [0, 1] or a

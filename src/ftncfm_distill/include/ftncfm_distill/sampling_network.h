@@ -1,6 +1,6 @@
-// The sampling network psi (the paper's SampleNet, SPEC Stage 3): Gaussian noise [K, D] in,
-// frequencies t [K, D] out, through 3 x (Linear(D, D) -> norm), LeakyReLU(0.2) after the first two
-// and Tanh at the end. torch::nn stays inside the .cpp.
+// The sampling network psi (the paper's SampleNet, docs/algorithm.md, Stage 3): Gaussian noise [K,
+// D] in, frequencies t [K, D] out, through 3 x (Linear(D, D) -> norm), LeakyReLU(0.2) after the
+// first two and Tanh at the end. torch::nn stays inside the .cpp.
 #pragma once
 
 #include <ATen/core/Generator.h>

@@ -1,6 +1,6 @@
-// The learnable synthetic samples of one task (the implicit generator of SPEC Stage 3): images,
-// states and actions as tensors that the descent step optimizes directly (a minibatch of rows at
-// a time, see RowAdamW).
+// The learnable synthetic samples of one task (the implicit generator of docs/algorithm.md, Stage
+// 3): images, states and actions as tensors that the descent step optimizes directly (a minibatch
+// of rows at a time, see RowAdamW).
 #pragma once
 
 #include <ATen/core/Tensor.h>

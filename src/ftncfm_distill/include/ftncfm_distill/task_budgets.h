@@ -1,5 +1,5 @@
-// Per-task synthetic budgets from the data ratio (SPEC, Data: "split across tasks in proportion to
-// their sample counts, at least one per task").
+// Per-task synthetic budgets from the data ratio (docs/algorithm.md, Data: "split across tasks in
+// proportion to their sample counts, at least one per task").
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reference implementation of influence-weighted NCFM (SPEC, Stage 3) on Debian's python3-torch.
+"""Reference implementation of influence-weighted NCFM (docs/algorithm.md, Stage 3) on Debian's python3-torch.
 
 Written from the formulas, independently of the C++ library, so the two can be compared:
   * the characteristic-function loss: features L2-normalized, CF(t) = E[exp(i t^T h)], the real
