@@ -16,6 +16,6 @@ env -u ROS_PACKAGE_PATH -u CMAKE_PREFIX_PATH -u LD_LIBRARY_PATH -u PKG_CONFIG_PA
   cmake -S '$root/scripts/install_consumer' -B '$consumer_build' -DCMAKE_BUILD_TYPE=Release \
     -DPYTHON_EXECUTABLE=/usr/bin/python3 > '$consumer_build/cmake.log' || { cat '$consumer_build/cmake.log'; exit 1; }
   cmake --build '$consumer_build' -j2
-  '$consumer_build/install_consumer'
+  '$consumer_build/install_consumer' '$install_dir/share/ftncfm_contrast/data'
 "
 echo "[check-install] catkin_make install and the install-space consumer passed ($install_dir)"

@@ -8,7 +8,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ros ftncfm_ingest ftncfm_models
-  ftncfm_influence ftncfm_sim)
+  ftncfm_influence ftncfm_sim ftncfm_contrast ftncfm_distill)
 # ftncfm_sim's MuJoCo is an imported target (ftncfm_sim's CMakeLists says why).
 find_package(mujoco REQUIRED)
 
