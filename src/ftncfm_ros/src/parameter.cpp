@@ -45,13 +45,12 @@ void loadTextParameters(
   for (const std::string& name : names) {
     XmlRpc::XmlRpcValue value;
     if (!nh.getParam(name, value)) continue;
+    const std::string resolved = nh.resolveName(name);
+    const std::vector<std::string> texts = parameterTexts(value, resolved);  // names it already
     try {
-      set(name, parameterTexts(value, nh.resolveName(name)));
+      set(name, texts);
     } catch (const std::invalid_argument& error) {
-      const std::string what = error.what();
-      const std::string resolved = nh.resolveName(name);
-      throw std::invalid_argument(
-          what.rfind("parameter " + resolved, 0) == 0 ? what : resolved + ": " + what);
+      throw std::invalid_argument(resolved + ": " + error.what());
     }
   }
 }
