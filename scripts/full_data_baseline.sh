@@ -6,26 +6,38 @@
 # interruption and it continues where it stopped (recording and ingest are skipped when done,
 # training resumes from its training state, evaluation from its JSONL).
 #   bash scripts/with-ros.sh bash scripts/full_data_baseline.sh      (or: make baseline)
-# Parameters (environment): SEEDS="42 123 1024" EPISODES=20 CONTROL_EPISODES=10 THREADS=1 PARALLEL=2
-#   LR BATCH MAX_STEPS EVAL_EVERY PATIENCE AUGMENT GUIDE_FRACTION (defaults below, see
-#   docs/results.md for why they differ from the SPEC's optimizer defaults), FTNCFM_DATA=data.
+# Parameters (environment): SEED_RANGE=reporting|development (scripts/seed_ranges.sh: training
+#   seeds and evaluation seed base; SEEDS overrides the training seeds), EPISODES=30
+#   CONTROL_EPISODES=10 THREADS=1 PARALLEL=3, the recipe LR BATCH MAX_STEPS EVAL_EVERY PATIENCE
+#   LR_DECAYS LR_DECAY_FACTOR LR_DECAY_LATEST_STEP AUGMENT GUIDE_FRACTION (defaults below = the
+#   recipe of record, docs/results.md), EVALUATE_BEFORE_DECAY=0 (1: also evaluate each seed's
+#   policy just before its first decay, the same run without the decay), FTNCFM_DATA=data.
 set -eo pipefail
 root="$(pwd)"
 data="${FTNCFM_DATA:-$root/data}"
 bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
-out="$data/full_data_baseline"
-SEEDS="${SEEDS:-42 123 1024}"
-EPISODES="${EPISODES:-20}"
+SEED_RANGE="${SEED_RANGE:-reporting}"
+# shellcheck source=seed_ranges.sh
+source "$root/scripts/seed_ranges.sh"
+seed_range "$SEED_RANGE"
+out="$data/full_data_baseline/$SEED_RANGE"
+SEEDS="${SEEDS:-$RANGE_TRAIN_SEEDS}"
+SEED_BASE="$RANGE_EVAL_SEED_BASE"
+EPISODES="${EPISODES:-30}"
+EVALUATE_BEFORE_DECAY="${EVALUATE_BEFORE_DECAY:-0}"
 CONTROL_EPISODES="${CONTROL_EPISODES:-10}"
 # One torch thread per training and PARALLEL trainings at once: on 2 cores two 1-thread runs
 # train more samples per second in total than one 2-thread run (small convs do not scale).
 THREADS="${THREADS:-1}"
-PARALLEL="${PARALLEL:-2}"
+PARALLEL="${PARALLEL:-3}"
 LR="${LR:-5e-4}"
 BATCH="${BATCH:-64}"
-MAX_STEPS="${MAX_STEPS:-12000}"
+MAX_STEPS="${MAX_STEPS:-16000}"
 EVAL_EVERY="${EVAL_EVERY:-100}"
 PATIENCE="${PATIENCE:-20}"
+LR_DECAYS="${LR_DECAYS:-1}"
+LR_DECAY_FACTOR="${LR_DECAY_FACTOR:-0.1}"
+LR_DECAY_LATEST_STEP="${LR_DECAY_LATEST_STEP:-12000}"
 AUGMENT="${AUGMENT:-0}"
 GUIDE_FRACTION="${GUIDE_FRACTION:-0.10}"
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
@@ -52,6 +64,8 @@ fi
 
 train_args=(--data "$cache" --threads "$THREADS" --lr "$LR" --batch "$BATCH"
   --max-steps "$MAX_STEPS" --eval-every "$EVAL_EVERY" --patience "$PATIENCE"
+  --lr-decays "$LR_DECAYS" --lr-decay-factor "$LR_DECAY_FACTOR"
+  --lr-decay-latest-step "$LR_DECAY_LATEST_STEP"
   --augment-shift "$AUGMENT" --checkpoint-every 200 --log-every 100)
 
 # train NAME SEED [extra ftncfm_train args]: skipped when done, resumed from its state otherwise.
@@ -66,7 +80,8 @@ train() {
   local resume=()
   [ -f "$dir/state.ckpt" ] && resume=(--resume "$dir/state.ckpt") && log "  resuming $dir"
   "$bin/ftncfm_models/ftncfm_train" "${train_args[@]}" --seed "$seed" --out "$dir/policy.ckpt" \
-    --state "$dir/state.ckpt" --result "$dir/result.json" "${resume[@]}" "$@" \
+    --state "$dir/state.ckpt" --result "$dir/result.json" \
+    --before-decay-out "$dir/policy_before_decay.ckpt" "${resume[@]}" "$@" \
     >>"$dir/train.log" 2>&1
   tail -n 1 "$dir/train.log"
 }
@@ -75,7 +90,7 @@ evaluate() {  # evaluate LABEL EPISODES ARGS...
   local label="$1" episodes="$2"
   shift 2
   "$bin/ftncfm_sim/ftncfm_evaluate" --name "$label" --episodes "$episodes" \
-    --results-jsonl "$out/episodes.jsonl" --threads 1 "$@"
+    --results-jsonl "$out/episodes.jsonl" --seed-base "$SEED_BASE" --threads 1 "$@"
 }
 
 first_seed="${SEEDS%% *}"
@@ -97,6 +112,11 @@ done
 for seed in $SEEDS; do
   log "4/6 closed-loop evaluation of seed $seed ($EPISODES episodes per task)"
   evaluate "seed$seed" "$EPISODES" --policy "checkpoint:$out/seed$seed/policy.ckpt"
+  if [ "$EVALUATE_BEFORE_DECAY" = 1 ] && [ -f "$out/seed$seed/policy_before_decay.ckpt" ]; then
+    log "  seed $seed before its learning-rate decay"
+    evaluate "seed$seed+before_decay" "$EPISODES" \
+      --policy "checkpoint:$out/seed$seed/policy_before_decay.ckpt"
+  fi
   if [ "$seed" = "$first_seed" ]; then
     log "5/6 controls on seed $seed ($CONTROL_EPISODES episodes per task)"
     for control in shuffled_instruction blank_image; do
@@ -113,7 +133,13 @@ log "6/6 guide model: $GUIDE_FRACTION of $standard_steps steps (seed $first_seed
 train guide "$first_seed" --guide-of "$standard_steps" --guide-fraction "$GUIDE_FRACTION"
 evaluate guide "$EPISODES" --policy "checkpoint:$out/guide/policy.ckpt"
 
+# Only the reporting range makes the figures of record; a development run summarizes into its
+# own folder (for the lab log in docs/results.md).
+if [ "$SEED_RANGE" = reporting ]; then
+  summary=(--json "$root/docs/results/full_data.json" --markdown "$root/docs/results.md")
+else
+  summary=(--json "$out/summary.json")
+fi
 /usr/bin/python3 "$root/scripts/full_data_results.py" --dir "$out" --seeds $SEEDS \
-  --episodes "$EPISODES" --control-episodes "$CONTROL_EPISODES" \
-  --json "$root/docs/results/full_data.json" --markdown "$root/docs/results.md"
-log "done: docs/results/full_data.json"
+  --episodes "$EPISODES" --control-episodes "$CONTROL_EPISODES" "${summary[@]}"
+log "done: ${summary[1]}"

@@ -16,6 +16,12 @@ patience: 10             # evaluations (goal: patience)
 min_improvement: 0.01    # relative, 0.01 = 1 %
 max_steps: 20000         # step cap (goal: max_steps)
 
+# --- learning-rate decay at the end of training: at a plateau the rate is multiplied by
+# lr_decay_factor and training goes on under the same rule, up to lr_decays times -------------
+lr_decays: 0             # 0 = constant learning rate
+lr_decay_factor: 0.1     # (0, 1)
+lr_decay_latest_step: 0  # steps: the first decay at the latest here (0 = at a plateau only)
+
 # --- fixed budgets instead of the rule ----------------------------------------------------------
 budget_steps: 0          # > 0: train exactly this many steps (goal: budget_steps)
 guide_of: 0              # > 0: guide model, exactly guide_fraction x guide_of steps (goal: guide_of)

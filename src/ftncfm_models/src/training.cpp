@@ -43,6 +43,8 @@ struct LoopState {
   double last_val = std::numeric_limits<double>::quiet_NaN();
   double elapsed_seconds = 0.0;  // of earlier runs
   std::vector<TrainingProgress> evaluations;
+  double learning_rate = 0.0;             // the current one (after decays)
+  std::vector<int64_t> lr_decay_steps;    // one per decay done
 };
 
 nlohmann::json progressJson(const TrainingProgress& p) {
@@ -91,6 +93,11 @@ void saveTrainingState(const std::string& path, const TrainingConfig& config,
         {"best_val", loop.best_val},
         {"last_val", loop.last_val},
         {"elapsed_seconds", elapsed_seconds},
+        {"current_learning_rate", loop.learning_rate},
+        {"lr_decay_steps", loop.lr_decay_steps},
+        {"lr_decays", config.lr_decays},
+        {"lr_decay_factor", config.lr_decay_factor},
+        {"lr_decay_latest_step", config.lr_decay_latest_step},
         {"evaluations", evaluations}}}};
   torch::serialize::OutputArchive archive;
   optimizer.save(archive);
@@ -140,6 +147,16 @@ ResumedState loadTrainingState(const std::string& path, const TrainingConfig& co
     loop.last_val = numberOrNan(t.at("last_val"));
     loop.elapsed_seconds = t.at("elapsed_seconds").get<double>();
     for (const auto& e : t.at("evaluations")) loop.evaluations.push_back(progressFromJson(e));
+    // States written before the decay existed: a constant learning rate.
+    loop.learning_rate = t.value("current_learning_rate", config.learning_rate);
+    loop.lr_decay_steps = t.value("lr_decay_steps", std::vector<int64_t>{});
+    if (t.value("lr_decays", 0) != config.lr_decays ||
+        t.value("lr_decay_factor", config.lr_decay_factor) != config.lr_decay_factor ||
+        t.value("lr_decay_latest_step", int64_t{0}) != config.lr_decay_latest_step) {
+      throw std::invalid_argument("it was trained with lr_decays " +
+                                  std::to_string(t.value("lr_decays", 0)) +
+                                  " (factor, latest step); the new run must use the same decay");
+    }
     if (t.at("batch_size").get<int>() != config.batch_size) {
       throw std::invalid_argument("it was trained with batch_size " +
                                   std::to_string(t.at("batch_size").get<int>()) + ", not " +
@@ -225,6 +242,9 @@ void TrainingConfig::validate() const {
   require(min_relative_improvement >= 0.0 && min_relative_improvement < 1.0,
           "min_relative_improvement must be in [0, 1)");
   require(max_steps > 0, "max_steps must be positive");
+  require(lr_decays >= 0, "lr_decays must not be negative");
+  require(lr_decay_factor > 0.0 && lr_decay_factor < 1.0, "lr_decay_factor must be in (0, 1)");
+  require(lr_decay_latest_step >= 0, "lr_decay_latest_step must not be negative");
   require(budget_steps >= 0, "budget_steps must not be negative");
   require(augment_shift_pixels >= 0, "augment_shift_pixels must not be negative");
   require(log_every > 0, "log_every must be positive");
@@ -284,6 +304,7 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
         PolicyModel::forData(config.model, *set.train_data, set.train_indices, config.seed));
     loop.rng.seed(config.seed ^ kDataOrderStream);
     torch::manual_seed(config.seed ^ kDropoutStream);  // dropout, when the model has any
+    loop.learning_rate = config.learning_rate;
     loop.order.resize(train_count);
     std::iota(loop.order.begin(), loop.order.end(), size_t{0});
     std::shuffle(loop.order.begin(), loop.order.end(), loop.rng);
@@ -298,6 +319,12 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
     archive.load_from(stream);
     optimizer.load(archive);
   }
+  auto setLearningRate = [&](double lr) {
+    for (auto& group : optimizer.param_groups()) {
+      static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+    }
+  };
+  setLearningRate(loop.learning_rate);
   const BatchEncoder& encoder = model->encoder();
   auto elapsed = [&] { return loop.elapsed_seconds + secondsSince(start); };
   auto checkpoint = [&] {
@@ -361,7 +388,7 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
       progress.step = loop.step;
       progress.total_steps = total_steps;
       progress.train_loss = window_loss / static_cast<double>(window_steps);
-      progress.learning_rate = config.learning_rate;
+      progress.learning_rate = loop.learning_rate;
       progress.samples_per_second =
           static_cast<double>(window_steps * static_cast<int64_t>(batch_size)) / window_seconds;
       progress.elapsed_seconds = elapsed();
@@ -377,8 +404,26 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
         std::fflush(stdout);
       }
     }
-    const bool converged =
+    bool converged =
         config.budget_steps == 0 && loop.evals_without_improvement >= config.patience;
+    const int decays_done = static_cast<int>(loop.lr_decay_steps.size());
+    const bool late = config.lr_decay_latest_step > 0 && decays_done == 0 &&
+                      loop.step >= config.lr_decay_latest_step && loop.step < total_steps;
+    if (config.budget_steps == 0 && decays_done < config.lr_decays && (converged || late)) {
+      // A plateau (or the latest step) with decays left: go on at a lower rate instead.
+      if (config.before_lr_decay) config.before_lr_decay(*model, loop.step, decays_done + 1);
+      loop.learning_rate *= config.lr_decay_factor;
+      setLearningRate(loop.learning_rate);
+      loop.lr_decay_steps.push_back(loop.step);
+      loop.evals_without_improvement = 0;
+      converged = false;
+      if (config.print_progress) {
+        std::printf("[train] step %lld: learning rate decay %d/%d to %.3g (%s)\n",
+                    static_cast<long long>(loop.step), decays_done + 1, config.lr_decays,
+                    loop.learning_rate, late ? "latest step" : "plateau");
+        std::fflush(stdout);
+      }
+    }
     if (config.checkpoint_every > 0 && loop.step % config.checkpoint_every == 0) checkpoint();
     if (report && callback) callback(progress);
     if (converged) {
@@ -388,9 +433,9 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   }
   checkpoint();
   const double seconds = elapsed();
-  return TrainingResult{
-      std::move(*model),          loop.step, seconds, stop_reason, loop.best_val, loop.last_val,
-      std::move(loop.evaluations)};
+  return TrainingResult{std::move(*model), loop.step,        seconds,
+                        stop_reason,        loop.best_val,    loop.lr_decay_steps,
+                        loop.last_val,      std::move(loop.evaluations)};
 }
 
 }  // namespace ftncfm::models

@@ -33,6 +33,17 @@ struct TrainingConfig {
   int patience = 10;
   double min_relative_improvement = 0.01;
   int64_t max_steps = 20000;
+  // Learning-rate decay at the end of training (docs/models.md): up to lr_decays times, when the
+  // convergence rule fires the learning rate is multiplied by lr_decay_factor and training goes
+  // on under the same rule instead of stopping; the first decay happens at the latest at step
+  // lr_decay_latest_step (0: only at a plateau), so a run near the cap still gets one.
+  // lr_decays = 0 is a constant learning rate.
+  int lr_decays = 0;
+  double lr_decay_factor = 0.1;
+  int64_t lr_decay_latest_step = 0;
+  // Called with the weights just before each decay (decay 1, 2, ...): the policy of the same
+  // run without that decay, for comparing the two from one training.
+  std::function<void(const PolicyModel& model, int64_t step, int decay)> before_lr_decay;
   // Budget mode: > 0 trains exactly this many steps (validation still measured and reported).
   int64_t budget_steps = 0;
   // Augmentation: each training image is shifted by up to this many pixels in x and y (edge
@@ -82,6 +93,7 @@ struct TrainingResult {
   double seconds = 0.0;     // wall time of this and all resumed-from runs together
   std::string stop_reason;  // "converged", "step_cap" or "budget"
   double best_val_loss = std::numeric_limits<double>::quiet_NaN();
+  std::vector<int64_t> lr_decay_steps;  // the step of each learning-rate decay
   double final_val_loss = std::numeric_limits<double>::quiet_NaN();
   std::vector<TrainingProgress> evaluations;
 };

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_models/model_config_json.h"
 #include "ftncfm_models/training_options.h"
 
 namespace {
@@ -27,6 +28,10 @@ constexpr char kUsage[] = R"(usage: ftncfm_train --data CACHE --out CHECKPOINT [
   --seed N                (default 1)
   --lr X --weight-decay X --batch N            AdamW (defaults 1e-4, 1e-2, 256)
   --max-steps N --eval-every N --patience N --min-improvement X   convergence rule
+  --lr-decays N           at a plateau, multiply the learning rate by --lr-decay-factor
+                          (default 0.1) and go on, up to N times (default 0: constant)
+  --lr-decay-latest-step N  the first decay at the latest at step N (default 0: plateau only)
+  --before-decay-out FILE the policy just before the first decay (the same run without it)
   --budget-steps N        train exactly N steps
   --guide-of N            guide model: train exactly guide-fraction x N steps (N = the standard
   --guide-fraction X        budget's step count; default fraction 0.10)
@@ -47,18 +52,37 @@ std::string optionName(const std::string& flag) {
   return name;
 }
 
+// Every training parameter of the run (the option names of training_options.h).
+nlohmann::json recipeJson(const ftncfm::models::TrainingConfig& c) {
+  return {{"lr", c.learning_rate},
+          {"weight_decay", c.weight_decay},
+          {"batch", c.batch_size},
+          {"threads", c.threads},
+          {"eval_every", c.eval_every},
+          {"patience", c.patience},
+          {"min_improvement", c.min_relative_improvement},
+          {"max_steps", c.max_steps},
+          {"lr_decays", c.lr_decays},
+          {"lr_decay_factor", c.lr_decay_factor},
+          {"lr_decay_latest_step", c.lr_decay_latest_step},
+          {"budget_steps", c.budget_steps},
+          {"augment_shift", c.augment_shift_pixels},
+          {"model", ftncfm::models::configJson(c.model)}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   ftncfm::models::TrainingRunOptions options;
   ftncfm::models::TrainingConfig config;
-  std::string data_path, out_path, result_path;
+  std::string data_path, out_path, result_path, before_decay_path;
   const std::map<std::string, std::function<void(const std::string&)>> paths = {
       {"--data", [&](const std::string& v) { data_path = v; }},
       {"--out", [&](const std::string& v) { out_path = v; }},
       {"--result", [&](const std::string& v) { result_path = v; }},
       {"--state", [&](const std::string& v) { options.config.checkpoint_path = v; }},
       {"--resume", [&](const std::string& v) { options.config.resume_from = v; }},
+      {"--before-decay-out", [&](const std::string& v) { before_decay_path = v; }},
   };
   try {
     for (int i = 1; i < argc; ++i) {
@@ -95,6 +119,15 @@ int main(int argc, char** argv) {
     std::printf("ftncfm_train: %zu samples (%zu train, %zu validation) from %s (id %s)\n",
                 data.samples.size(), data.train_indices.size(), data.validation_indices.size(),
                 data_path.c_str(), info.id.c_str());
+    if (!before_decay_path.empty()) {
+      config.before_lr_decay = [&](const ftncfm::models::PolicyModel& model, int64_t step,
+                                   int decay) {
+        if (decay != 1) return;
+        model.save(before_decay_path);
+        std::printf("ftncfm_train: policy before the decay at step %lld -> %s\n",
+                    static_cast<long long>(step), before_decay_path.c_str());
+      };
+    }
     const auto result = ftncfm::models::train(data, config);
     result.model.save(out_path);
     std::printf("ftncfm_train: %lld steps in %.1f s (%s), best val %.5f, final val %.5f -> %s\n",
@@ -113,7 +146,9 @@ int main(int argc, char** argv) {
                                 {"threads", config.threads},
                                 {"seed", config.seed},
                                 {"budget_steps", config.budget_steps},
-                                {"max_steps", config.max_steps}};
+                                {"max_steps", config.max_steps},
+                                {"lr_decay_steps", result.lr_decay_steps},
+                                {"recipe", recipeJson(config)}};
       const std::filesystem::path path(result_path);
       if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
       std::ofstream(result_path) << summary.dump(2) << "\n";
