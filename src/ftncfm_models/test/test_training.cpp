@@ -166,6 +166,75 @@ TEST_F(TrainingTest, StopsByTheConvergenceRuleAndReportsProgress) {
   EXPECT_EQ(train(data, config).stop_reason, "step_cap");
 }
 
+// The decay replaces the first stop: the weights handed out before it are exactly the result of
+// the same run without a decay, and the rate afterwards is lr x factor.
+TEST_F(TrainingTest, LearningRateDecaysAtThePlateauInsteadOfStopping) {
+  const Dataset data = test::tinyDataset(4, 6, 1);
+  auto config = tinyConfig();
+  config.max_steps = 400;
+  config.eval_every = 2;
+  config.patience = 2;
+  config.min_relative_improvement = 0.9;  // a plateau at step 6 (see the test above)
+  const auto constant = train(data, config);
+  ASSERT_EQ(constant.steps, 6);
+
+  config.lr_decays = 1;
+  config.lr_decay_factor = 0.25;
+  std::vector<float> before;
+  int64_t decay_step = 0;
+  config.before_lr_decay = [&](const PolicyModel& model, int64_t step, int decay) {
+    EXPECT_EQ(decay, 1);
+    before = model.flatParameters();
+    decay_step = step;
+  };
+  std::vector<TrainingProgress> reports;
+  const auto decayed =
+      train(data, config, [&](const TrainingProgress& p) { reports.push_back(p); });
+  EXPECT_EQ(decay_step, 6);
+  EXPECT_EQ(before, constant.model.flatParameters());
+  EXPECT_EQ(decayed.lr_decay_steps, (std::vector<int64_t>{6}));
+  EXPECT_EQ(decayed.stop_reason, "converged");  // the rule fires again, no decay left
+  EXPECT_EQ(decayed.steps, 10);                 // two more evaluations without a 90 % drop
+  EXPECT_NE(decayed.model.flatParameters(), constant.model.flatParameters());
+  ASSERT_FALSE(reports.empty());
+  EXPECT_DOUBLE_EQ(reports.front().learning_rate, 3e-3);
+  EXPECT_DOUBLE_EQ(reports.back().learning_rate, 3e-3 * 0.25);
+}
+
+TEST_F(TrainingTest, LatestDecayStepAndResumeAcrossTheDecay) {
+  const Dataset data = test::tinyDataset(6, 8, 1);
+  auto config = tinyConfig();
+  config.max_steps = 14;
+  config.patience = 100;  // never a plateau: only the latest step decays
+  config.lr_decays = 2;
+  config.lr_decay_latest_step = 7;
+  const auto uninterrupted = train(data, config);
+  EXPECT_EQ(uninterrupted.lr_decay_steps, (std::vector<int64_t>{7}));
+  EXPECT_EQ(uninterrupted.stop_reason, "step_cap");
+
+  auto first = config;
+  first.checkpoint_path = path("state.ckpt");
+  first.checkpoint_every = 10;
+  CancelToken cancel;
+  EXPECT_THROW(train(
+                   data, first,
+                   [&](const TrainingProgress& p) {
+                     if (p.step == 10) cancel.cancel();
+                   },
+                   &cancel),
+               Cancelled);
+  auto second = config;
+  second.resume_from = path("state.ckpt");
+  const auto resumed = train(data, second);
+  EXPECT_EQ(resumed.lr_decay_steps, uninterrupted.lr_decay_steps);
+  EXPECT_EQ(resumed.model.flatParameters(), uninterrupted.model.flatParameters());
+
+  second.lr_decay_latest_step = 8;  // another schedule cannot continue this run
+  EXPECT_THROW(train(data, second), std::runtime_error);
+  config.lr_decay_factor = 1.0;
+  EXPECT_THROW(train(data, config), std::invalid_argument);
+}
+
 TEST_F(TrainingTest, TrainsOnASubsetValidatedOnAnotherDataSet) {
   const Dataset real = test::tinyDataset(4, 6, 1);
   const Dataset coreset = test::tinyDataset(2, 2, 0, 5);
