@@ -41,9 +41,13 @@ LR_DECAY_LATEST_STEP="${LR_DECAY_LATEST_STEP:-12000}"
 AUGMENT="${AUGMENT:-0}"
 GUIDE_FRACTION="${GUIDE_FRACTION:-0.10}"
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
+# Kernels every x86-64 CPU with AVX2 runs, so another machine trains the same weights bit for bit
+# (docs/models.md, "Reproducibility"; scripts/reproducibility_check.sh measures it).
+source "$root/scripts/pinned_kernels.sh"
 # STACK.md: large freed buffers stay mapped (training also tunes malloc in-process).
 export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=17179869184}"
 mkdir -p "$out"
+study_start=$(date +%s)
 log() { echo "[baseline $(date +%H:%M:%S)] $*"; }
 
 log "1/6 benchmark demonstrations (cached in $data/benchmark)"
@@ -140,6 +144,10 @@ if [ "$SEED_RANGE" = reporting ]; then
 else
   summary=(--json "$out/summary.json")
 fi
+variants=()
+[ "$EVALUATE_BEFORE_DECAY" = 1 ] && variants=(--variants +before_decay)
 /usr/bin/python3 "$root/scripts/full_data_results.py" --dir "$out" --seeds $SEEDS \
-  --episodes "$EPISODES" --control-episodes "$CONTROL_EPISODES" "${summary[@]}"
-log "done: ${summary[1]}"
+  --episodes "$EPISODES" --control-episodes "$CONTROL_EPISODES" "${summary[@]}" \
+  --seed-range "$SEED_RANGE" --eval-seed-base "$SEED_BASE" \
+  --wall-seconds "$(($(date +%s) - study_start))" "${variants[@]}"
+log "done: ${summary[1]} ($(($(date +%s) - study_start)) s of wall time in this invocation)"

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ftncfm_core/checksum.h"
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_models/model_config_json.h"
 #include "ftncfm_models/training_options.h"
@@ -68,6 +69,13 @@ nlohmann::json recipeJson(const ftncfm::models::TrainingConfig& c) {
           {"budget_steps", c.budget_steps},
           {"augment_shift", c.augment_shift_pixels},
           {"model", ftncfm::models::configJson(c.model)}};
+}
+
+// Two runs trained bit for bit alike have the same fingerprint (for reproducibility checks).
+std::string weightsFingerprint(const ftncfm::models::PolicyModel& model) {
+  const std::vector<float> weights = model.flatParameters();
+  return ftncfm::hex64(ftncfm::fnv1a64(reinterpret_cast<const uint8_t*>(weights.data()),
+                                       weights.size() * sizeof(float)));
 }
 
 }  // namespace
@@ -148,6 +156,7 @@ int main(int argc, char** argv) {
                                 {"budget_steps", config.budget_steps},
                                 {"max_steps", config.max_steps},
                                 {"lr_decay_steps", result.lr_decay_steps},
+                                {"weights_fnv1a64", weightsFingerprint(result.model)},
                                 {"recipe", recipeJson(config)}};
       const std::filesystem::path path(result_path);
       if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
