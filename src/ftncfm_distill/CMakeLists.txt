@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ingest ftncfm_models)
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ingest ftncfm_models ftncfm_msgs
+  ftncfm_ros ftncfm_influence roscpp actionlib)
 find_package(Torch REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # Torch for packages that use this one: its include dirs and plain library names (TORCH_LIBRARIES
@@ -18,10 +19,12 @@ set(torch_export_LIBRARIES torch c10)
 # task data from a data set cache and stage-1 weights, the selection baselines, the coreset export
 # (the bag through ftncfm_ingest's sample-bag writer, and the manifest) and the job the
 # command-line tool runs. Interfaces stay ROS-free.
+# ftncfm_distill_ros: distill_node (the Distill action around the coreset job).
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ftncfm_distill ftncfm_coreset
-  CATKIN_DEPENDS ftncfm_core ftncfm_ingest ftncfm_models
+  LIBRARIES ftncfm_distill ftncfm_coreset ftncfm_distill_ros
+  CATKIN_DEPENDS ftncfm_core ftncfm_ingest ftncfm_models ftncfm_msgs ftncfm_ros ftncfm_influence
+    roscpp actionlib
   DEPENDS torch_export)
 
 # Only the .cpp files that need tensors include ATen/torch; torch::nn and torch::optim are
@@ -51,12 +54,19 @@ add_library(ftncfm_coreset
   src/real_data.cpp
   src/selection.cpp
   src/coreset_export.cpp
-  src/coreset_job.cpp)
+  src/coreset_job.cpp
+  src/coreset_options.cpp)
 target_include_directories(ftncfm_coreset PUBLIC include)
 target_include_directories(ftncfm_coreset SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(ftncfm_coreset PUBLIC ftncfm_distill ${catkin_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(ftncfm_coreset ${catkin_EXPORTED_TARGETS})
+
+add_library(ftncfm_distill_ros src/distill_node.cpp)
+target_link_libraries(ftncfm_distill_ros PUBLIC ftncfm_coreset ${catkin_LIBRARIES})
+add_dependencies(ftncfm_distill_ros ${catkin_EXPORTED_TARGETS})
+add_executable(distill_node src/nodes/distill_node_main.cpp)
+target_link_libraries(distill_node ftncfm_distill_ros)
 
 add_executable(ftncfm_distill_cli src/tools/distill_main.cpp)
 set_target_properties(ftncfm_distill_cli PROPERTIES OUTPUT_NAME ftncfm_distill)
@@ -70,14 +80,15 @@ add_executable(distill_bench src/tools/distill_bench.cpp)
 target_link_libraries(distill_bench ftncfm_distill nlohmann_json::nlohmann_json)
 target_compile_definitions(distill_bench PRIVATE NCFM_REFERENCE_PY="${NCFM_REFERENCE_PY}")
 
-install(TARGETS ftncfm_distill ftncfm_coreset
+install(TARGETS ftncfm_distill ftncfm_coreset ftncfm_distill_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS distill_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS distill_bench distill_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS ftncfm_distill_cli RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(PROGRAMS src/tools/ncfm_reference.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # Torch-free parts: budgets, schedules, plateau rule, seeds, files, parameters.
@@ -110,4 +121,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_distill_cli PRIVATE
                              DISTILL_CLI="$<TARGET_FILE:ftncfm_distill_cli>")
   add_dependencies(test_distill_cli ftncfm_distill_cli)
+
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_distill_node test/distill_node.test test/test_distill_node.cpp)
+  target_link_libraries(test_distill_node ftncfm_distill_ros nlohmann_json::nlohmann_json)
+  add_dependencies(test_distill_node distill_node)
 endif()

@@ -11,11 +11,18 @@
   <depend>ftncfm_core</depend>
   <depend>ftncfm_ingest</depend>
   <depend>ftncfm_models</depend>
+  <!-- distill_node: the Distill action, progress topic, weights from stage 1's records topic. -->
+  <depend>ftncfm_msgs</depend>
+  <depend>ftncfm_ros</depend>
+  <depend>ftncfm_influence</depend>
+  <depend>roscpp</depend>
+  <depend>actionlib</depend>
   <!-- The ROS-free distillation library (LibTorch from Debian's libtorch-dev). -->
   <depend>libtorch-dev</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <!-- The bench runs src/tools/ncfm_reference.py on Debian's python3-torch. -->
   <exec_depend>python3-torch</exec_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rostest</test_depend>
   <test_depend>python3-torch</test_depend>
 </package>

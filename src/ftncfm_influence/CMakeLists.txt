@@ -39,7 +39,8 @@ target_include_directories(ftncfm_influence SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
 target_link_libraries(ftncfm_influence PUBLIC ftncfm_lissa ${ftncfm_models_LIBRARIES}
   ${ftncfm_core_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 
-add_library(ftncfm_influence_ros src/influence_coordinator.cpp src/influence_worker.cpp)
+add_library(ftncfm_influence_ros src/influence_coordinator.cpp src/influence_worker.cpp
+  src/record_conversions.cpp)
 target_link_libraries(ftncfm_influence_ros PUBLIC ftncfm_influence ${catkin_LIBRARIES})
 add_dependencies(ftncfm_influence_ros ${catkin_EXPORTED_TARGETS})
 

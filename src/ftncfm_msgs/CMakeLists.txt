@@ -5,7 +5,7 @@ find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs 
 
 add_message_files(FILES
   SampleId.msg FeatureVector.msg FeatureChunk.msg InfluenceRecord.msg InfluenceRecordArray.msg
-  Progress.msg PipelineStatus.msg TrainingProgress.msg
+  Progress.msg PipelineStatus.msg TrainingProgress.msg DistillProgress.msg
   WorkerHeartbeat.msg ShardResult.msg InfluenceSummary.msg)
 add_service_files(FILES RenderCounterexample.srv ListTasks.srv
   RequestShard.srv SubmitShard.srv FetchBlob.srv GetFeatureChunk.srv)

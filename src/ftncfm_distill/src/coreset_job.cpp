@@ -171,7 +171,16 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
     DistillCallbacks distill_callbacks;
     if (callbacks.iteration) {
       distill_callbacks.progress = [&](const DistillProgress& p) {
-        callbacks.iteration(p.iteration, p.max_iterations, p.loss, p.eta_seconds);
+        CoresetIteration it;
+        it.iteration = p.iteration;
+        it.max_iterations = p.max_iterations;
+        it.loss = p.loss;
+        it.frequency_norm_mean = p.frequency_norm_mean;
+        it.frequency_norm_std = p.frequency_norm_std;
+        it.synthetic_lr = p.synthetic_lr;
+        it.psi_lr = p.psi_lr;
+        it.eta_seconds = p.eta_seconds;
+        callbacks.iteration(it);
       };
     }
     distill_callbacks.cancelled = callbacks.cancelled;

@@ -124,7 +124,7 @@ TEST_F(DistillCliTest, HelpAndBadArgumentsDoNoWork) {
       {" --method best --ratio 0.1", "unknown method 'best'"},
       {" --method topk --ratio 0.1", "needs a weights file"},
       {" --method ftncfm --weights /nonexistent/influence.json", "weights file '/nonexistent"},
-      {" --method random --ratio abc", "--ratio needs a number"},
+      {" --method random --ratio abc", "--ratio: bad value 'abc' (not a number)"},
       {" --method random --frobnicate 1", "unknown option '--frobnicate'"},
   };
   for (const auto& [arguments, reason] : bad) {

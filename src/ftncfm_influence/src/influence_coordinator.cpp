@@ -1,6 +1,8 @@
 #include "ftncfm_influence/influence_coordinator.h"
 
 #include <ftncfm_msgs/InfluenceRecordArray.h>
+
+#include "ftncfm_influence/record_conversions.h"
 #include <ftncfm_msgs/InfluenceSummary.h>
 
 #include <algorithm>
@@ -226,18 +228,7 @@ void InfluenceCoordinator::publishResults(const InfluenceResults& results,
   std::set<std::string> workers;
   double sum = 0;
   for (const InfluenceRow& row : results.records) {
-    ftncfm_msgs::InfluenceRecord rec;
-    rec.id = ftncfm_ros::toRos(row.id);
-    rec.task = row.task;
-    rec.base_score = row.base_score;
-    rec.elite = row.elite;
-    rec.score_i = row.score_i;
-    rec.score_contrast = row.score_contrast;
-    rec.counterexample_template = row.counterexample_template;
-    rec.refined_weight = row.refined_weight;
-    rec.sampling_probability = row.sampling_probability;
-    rec.worker_id = row.worker_id;
-    array.records.push_back(rec);
+    array.records.push_back(toRos(row));
     sum += row.base_score;
     summary.min_score = std::min(summary.min_score, row.base_score);
     summary.max_score = std::max(summary.max_score, row.base_score);

@@ -49,10 +49,21 @@ struct CoresetJobResult {
   double final_loss = 0.0;
 };
 
+// One NCFM iteration as the job reports it (the Torch-free part of DistillProgress).
+struct CoresetIteration {
+  int64_t iteration = 0;  // iterations done
+  int64_t max_iterations = 0;
+  double loss = 0.0;                 // mean over tasks
+  double frequency_norm_mean = 0.0;  // psi's frequencies: mean and std of ||t_k||
+  double frequency_norm_std = 0.0;
+  double synthetic_lr = 0.0;
+  double psi_lr = 0.0;
+  double eta_seconds = -1.0;  // < 0: unknown
+};
+
 struct CoresetJobCallbacks {
   std::function<void(const std::string& stage)> stage;  // "load", "features", "distill", "export"
-  // After every NCFM iteration: done, cap, loss, eta seconds (< 0 unknown).
-  std::function<void(int64_t, int64_t, double, double)> iteration;
+  std::function<void(const CoresetIteration&)> iteration;  // after every NCFM iteration
   std::function<bool()> cancelled;  // NCFM only; a cancelled run exports nothing
 };
 

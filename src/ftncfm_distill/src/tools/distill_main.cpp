@@ -8,11 +8,13 @@
 #include <iomanip>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "ftncfm_distill/coreset_job.h"
+#include "ftncfm_distill/coreset_options.h"
 
 namespace {
 
@@ -48,34 +50,14 @@ options:
   --checkpoint PATH      NCFM checkpoint (resumed when it exists)
   --device DEV           cpu (default), cuda, cuda:1
   --threads N            torch threads (default 1)
+  and every other option of config/distill.yaml as --name-with-dashes VALUE
+  (--psi-lr, --synthetic-lr, --alpha, --beta, --init, --psi-norm, --plateau-patience, ...)
   --help                 this text; nothing is done
 )";
 
 [[noreturn]] void usageError(const std::string& message) {
   std::cerr << "ftncfm_distill: " << message << "\n(--help lists the options)\n";
   std::exit(2);
-}
-
-double toDouble(const std::string& name, const std::string& text) {
-  try {
-    size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used != text.size() || !std::isfinite(value)) throw std::invalid_argument("");
-    return value;
-  } catch (const std::exception&) {
-    usageError(name + " needs a number, got '" + text + "'");
-  }
-}
-
-long long toInteger(const std::string& name, const std::string& text) {
-  try {
-    size_t used = 0;
-    const long long value = std::stoll(text, &used);
-    if (used != text.size()) throw std::invalid_argument("");
-    return value;
-  } catch (const std::exception&) {
-    usageError(name + " needs an integer, got '" + text + "'");
-  }
 }
 
 CoresetJobSpec parse(int argc, char** argv) {
@@ -87,56 +69,30 @@ CoresetJobSpec parse(int argc, char** argv) {
       std::exit(0);
     }
   }
+  const std::map<std::string, std::string*> paths = {{"--dataset", &spec.dataset_path},
+                                                     {"--guide", &spec.guide_path},
+                                                     {"--weights", &spec.weights_path},
+                                                     {"--out", &spec.out_dir},
+                                                     {"--checkpoint", &spec.params.checkpoint_path}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("--", 0) != 0) usageError("unexpected argument '" + arg + "'");
     if (i + 1 >= argc) usageError(arg + " needs a value");
     const std::string value = argv[++i];
-    if (arg == "--dataset") {
-      spec.dataset_path = value;
-    } else if (arg == "--guide") {
-      spec.guide_path = value;
-    } else if (arg == "--weights") {
-      spec.weights_path = value;
-    } else if (arg == "--weight-field") {
-      spec.weight_field = value;
-    } else if (arg == "--gamma") {
-      spec.gamma = toDouble(arg, value);
-    } else if (arg == "--method") {
-      spec.method = value;
-    } else if (arg == "--ratio") {
-      spec.params.ratio = toDouble(arg, value);
-    } else if (arg == "--out") {
-      spec.out_dir = value;
-    } else if (arg == "--seed") {
-      const long long seed = toInteger(arg, value);
-      if (seed < 0) usageError("--seed must be >= 0");
-      spec.params.seed = static_cast<uint64_t>(seed);
-    } else if (arg == "--iterations") {
-      spec.params.max_iterations = toInteger(arg, value);
-      if (spec.params.max_iterations <= 0) usageError("--iterations must be positive");
-    } else if (arg == "--frequencies") {
-      spec.params.psi.frequencies = toInteger(arg, value);
-    } else if (arg == "--synthetic-batch") {
-      spec.params.synthetic_batch = toInteger(arg, value);
-    } else if (arg == "--real-side") {
-      try {
-        spec.params.real_side = ftncfm::distill::parseRealSide(value);
-      } catch (const std::exception& error) {
-        usageError(error.what());
-      }
-    } else if (arg == "--plateau-window") {
-      spec.params.plateau_window = toInteger(arg, value);
-    } else if (arg == "--checkpoint") {
-      spec.params.checkpoint_path = value;
-    } else if (arg == "--device") {
-      spec.params.device = value;
-    } else if (arg == "--threads") {
-      const long long threads = toInteger(arg, value);
-      if (threads <= 0 || threads > 1024) usageError("--threads must be positive");
-      spec.threads = static_cast<int>(threads);
-    } else {
-      usageError("unknown option '" + arg + "'");
+    const auto path = paths.find(arg);
+    if (path != paths.end()) {
+      *path->second = value;
+      continue;
+    }
+    std::string name = arg.substr(2);  // --synthetic-batch -> synthetic_batch
+    std::replace(name.begin(), name.end(), '-', '_');
+    try {
+      ftncfm::distill::setCoresetOption(spec, name, value);
+    } catch (const std::invalid_argument& error) {
+      const std::string what = error.what();  // "option NAME: bad value ..." or "unknown ..."
+      usageError(what.rfind("unknown option", 0) == 0
+                     ? "unknown option '" + arg + "'"
+                     : arg + what.substr(what.find(':')));
     }
   }
   try {
@@ -157,7 +113,9 @@ int main(int argc, char** argv) {
   };
   const int64_t cap = spec.params.max_iterations;
   const int64_t every = std::max<int64_t>(1, cap / 100);
-  callbacks.iteration = [every](int64_t done, int64_t total, double loss, double eta) {
+  callbacks.iteration = [every](const ftncfm::distill::CoresetIteration& it) {
+    const int64_t done = it.iteration, total = it.max_iterations;
+    const double loss = it.loss, eta = it.eta_seconds;
     if (done % every != 0 && done != total) return;
     std::ostringstream line;
     line << "iteration " << done << "/" << total << "  loss " << std::fixed << std::setprecision(6)

@@ -1,0 +1,103 @@
+#include "ftncfm_distill/coreset_options.h"
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <stdexcept>
+
+namespace ftncfm {
+namespace distill {
+namespace {
+
+using Setter = std::function<void(CoresetJobSpec&, const std::string&)>;
+
+double number(const std::string& text) {
+  size_t used = 0;
+  double value = NAN;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::logic_error&) {
+  }
+  if (used != text.size() || !std::isfinite(value)) throw std::invalid_argument("not a number");
+  return value;
+}
+
+long long integer(const std::string& text) {
+  size_t used = 0;
+  long long value = 0;
+  try {
+    value = std::stoll(text, &used);
+  } catch (const std::logic_error&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw std::invalid_argument("not an integer");
+  return value;
+}
+
+const std::map<std::string, Setter>& setters() {
+  static const std::map<std::string, Setter> table = {
+      {"method", [](auto& s, const auto& v) { s.method = v; }},
+      {"ratio", [](auto& s, const auto& v) { s.params.ratio = number(v); }},
+      {"seed",
+       [](auto& s, const auto& v) {
+         const long long seed = integer(v);
+         if (seed < 0) throw std::invalid_argument("negative");
+         s.params.seed = static_cast<uint64_t>(seed);
+       }},
+      {"gamma", [](auto& s, const auto& v) { s.gamma = number(v); }},
+      {"weight_field", [](auto& s, const auto& v) { s.weight_field = v; }},
+      {"threads", [](auto& s, const auto& v) { s.threads = static_cast<int>(integer(v)); }},
+      {"device", [](auto& s, const auto& v) { s.params.device = v; }},
+      {"iterations", [](auto& s, const auto& v) { s.params.max_iterations = integer(v); }},
+      {"plateau_window", [](auto& s, const auto& v) { s.params.plateau_window = integer(v); }},
+      {"plateau_patience", [](auto& s, const auto& v) { s.params.plateau_patience = integer(v); }},
+      {"plateau_min_improvement",
+       [](auto& s, const auto& v) { s.params.plateau_min_improvement = number(v); }},
+      {"synthetic_batch", [](auto& s, const auto& v) { s.params.synthetic_batch = integer(v); }},
+      {"real_side", [](auto& s, const auto& v) { s.params.real_side = parseRealSide(v); }},
+      {"real_batch", [](auto& s, const auto& v) { s.params.real_batch = integer(v); }},
+      {"init", [](auto& s, const auto& v) { s.params.init = parseSyntheticInit(v); }},
+      {"init_noise_std", [](auto& s, const auto& v) { s.params.init_noise_std = number(v); }},
+      {"alpha", [](auto& s, const auto& v) { s.params.loss.alpha = number(v); }},
+      {"beta", [](auto& s, const auto& v) { s.params.loss.beta = number(v); }},
+      {"psi_norm", [](auto& s, const auto& v) { s.params.psi.norm = parsePsiNorm(v); }},
+      {"frequencies", [](auto& s, const auto& v) { s.params.psi.frequencies = integer(v); }},
+      {"frequency_scale",
+       [](auto& s, const auto& v) { s.params.psi.frequency_scale = number(v); }},
+      {"synthetic_lr", [](auto& s, const auto& v) { s.params.synthetic_lr = number(v); }},
+      {"synthetic_schedule",
+       [](auto& s, const auto& v) { s.params.synthetic_schedule.kind = parseLrSchedule(v); }},
+      {"psi_lr", [](auto& s, const auto& v) { s.params.psi_lr = number(v); }},
+      {"psi_momentum", [](auto& s, const auto& v) { s.params.psi_momentum = number(v); }},
+      {"psi_schedule",
+       [](auto& s, const auto& v) { s.params.psi_schedule.kind = parseLrSchedule(v); }},
+      {"feature_chunk", [](auto& s, const auto& v) { s.params.feature_chunk = integer(v); }},
+      {"checkpoint_every", [](auto& s, const auto& v) { s.params.checkpoint_every = integer(v); }},
+  };
+  return table;
+}
+
+}  // namespace
+
+const std::vector<std::string>& coresetOptionNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> all;
+    for (const auto& entry : setters()) all.push_back(entry.first);
+    return all;
+  }();
+  return names;
+}
+
+void setCoresetOption(CoresetJobSpec& spec, const std::string& name, const std::string& value) {
+  const auto setter = setters().find(name);
+  if (setter == setters().end()) throw std::invalid_argument("unknown option " + name);
+  try {
+    setter->second(spec, value);
+  } catch (const std::logic_error& error) {  // std::stod & co., parse*(): invalid_argument
+    throw std::invalid_argument("option " + name + ": bad value '" + value + "' (" +
+                                error.what() + ")");
+  }
+}
+
+}  // namespace distill
+}  // namespace ftncfm
