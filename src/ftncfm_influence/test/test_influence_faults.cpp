@@ -92,9 +92,14 @@ TEST_F(InfluenceFaults, CancelLeavesNoResultsFile) {
   if (fs::exists(out_dir)) {
     EXPECT_TRUE(fs::is_empty(out_dir)) << "temporary file left behind";
   }
-  ros::Duration(0.3).sleep();
-  std::lock_guard<std::mutex> lock(mutex);
-  EXPECT_EQ(status, ftncfm_msgs::PipelineStatus::CANCELLED);
+  // The latched status may trail the result.
+  EXPECT_TRUE(test::waitUntil(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return status == ftncfm_msgs::PipelineStatus::CANCELLED;
+      },
+      10.0))
+      << "no CANCELLED status";
 }
 
 TEST_F(InfluenceFaults, UnknownTaskAbortsWithItsName) {

@@ -91,7 +91,13 @@ for _ in $(seq 100); do
   "${IN_A[@]}" rosservice list 2>/dev/null | grep -q /influence_coordinator/request_shard && break
   sleep 0.2
 done
-sleep 1
+# The result must not be published before the echo above listens: wait until the master lists it
+# among the result topic's subscribers.
+for _ in $(seq 100); do
+  "${IN_A[@]}" rostopic info /influence_coordinator/score_influence/result 2>/dev/null |
+    sed -n '/Subscribers:/,$p' | grep -q '^ \* ' && break
+  sleep 0.1
+done
 "${IN_A[@]}" rostopic pub -1 /influence_coordinator/score_influence/goal \
   ftncfm_msgs/ScoreInfluenceActionGoal "{goal: {dataset_path: '$DIR_A/data/toy.ftncfmds', \
   model_path: '$DIR_A/data/guide.ckpt', depth: 8, minibatch: 8, seed: 11, \

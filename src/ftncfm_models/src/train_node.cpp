@@ -59,6 +59,7 @@ TrainingJobSpec trainingJobSpec(const ftncfm_msgs::TrainPolicyGoal& goal,
   c.resume_from = goal.resume_from;
   spec.subset_indices.assign(goal.subset_indices.begin(), goal.subset_indices.end());
   for (const auto& id : goal.subset_ids) spec.subset_ids.push_back(ftncfm_ros::fromRos(id));
+  spec.validation_dataset_path = goal.validation_dataset_path;
   return spec;
 }
 

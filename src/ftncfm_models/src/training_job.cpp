@@ -1,5 +1,7 @@
 #include "ftncfm_models/training_job.h"
 
+#include <optional>
+
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -54,8 +56,24 @@ TrainingJobResult runTrainingJob(const TrainingJobSpec& spec, const TrainingCall
   const TrainingConfig config = spec.options.resolved();
   DatasetCacheInfo info;
   const Dataset data = loadDatasetCache(spec.dataset_path, &info);
-  const TrainingSet set = subsetTrainingSet(data, spec.subset_indices, spec.subset_ids);
-  TrainingJobResult result{train(set, config, progress, cancel), info.id, set.train_indices.size()};
+  std::optional<Dataset> validation;
+  DatasetCacheInfo validation_info;
+  if (!spec.validation_dataset_path.empty()) {
+    if (!spec.subset_indices.empty() || !spec.subset_ids.empty()) {
+      throw std::invalid_argument(
+          "a validation data set trains on all of dataset_path: give no subset with it");
+    }
+    validation = loadDatasetCache(spec.validation_dataset_path, &validation_info);
+    if (validation->validation_indices.empty()) {
+      throw std::invalid_argument("validation data set " + spec.validation_dataset_path +
+                                  " has no validation split");
+    }
+  }
+  const TrainingSet set = validation
+                              ? TrainingSet::all(data, &*validation)
+                              : subsetTrainingSet(data, spec.subset_indices, spec.subset_ids);
+  TrainingJobResult result{train(set, config, progress, cancel), info.id, validation_info.id,
+                           set.train_indices.size()};
   result.training.model.save(spec.checkpoint_path);
   return result;
 }

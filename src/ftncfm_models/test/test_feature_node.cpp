@@ -35,12 +35,6 @@ struct ChunkCollector {
   }
 };
 
-bool waitFor(const std::function<bool()>& done, double seconds) {
-  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(seconds);
-  while (!done() && ros::WallTime::now() < until) ros::WallDuration(0.02).sleep();
-  return done();
-}
-
 void expectSameChunk(const ftncfm_msgs::FeatureChunk& a, const ftncfm_msgs::FeatureChunk& b) {
   EXPECT_EQ(a.header.stamp, b.header.stamp);
   EXPECT_EQ(a.dataset_id, b.dataset_id);
@@ -82,8 +76,7 @@ TEST(FeatureNode, PublishesEverySampleOnceAndServesTheSameChunks) {
   ChunkCollector published;
   auto sub = nh.subscribe<ftncfm_msgs::FeatureChunk>("/feature_node/features", 1000,
                                                      &ChunkCollector::add, &published);
-  ASSERT_TRUE(waitFor([&] { return sub.getNumPublishers() > 0; }, 10.0));
-  ros::WallDuration(0.3).sleep();  // let the publisher side finish the connection too
+  ASSERT_TRUE(test::waitUntil([&] { return sub.getNumPublishers() > 0; }, 10.0));
 
   FeatureClient client("/feature_node/compute_features");
   ASSERT_TRUE(client.connect(30.0));
@@ -91,6 +84,24 @@ TEST(FeatureNode, PublishesEverySampleOnceAndServesTheSameChunks) {
   goal.dataset_path = files.dataset_path;
   goal.model_path = files.model_path;
   goal.chunk_size = kChunkSize;
+  // The subscriber counts the publisher before the node has accepted the connection: a warm-up
+  // run whose chunks arrive proves it has, then the collection starts empty.
+  // Messages of one connection arrive in order, so after the warm-up's last chunk none of it is
+  // still in flight.
+  const auto last_chunk_arrived = [&] {
+    std::lock_guard<std::mutex> lock(published.mutex);
+    return !published.chunks.empty() && published.chunks.back().chunk_index == chunk_count - 1;
+  };
+  ASSERT_TRUE(test::waitUntil(
+      [&] {
+        EXPECT_EQ(client.run(goal, 30.0), actionlib::SimpleClientGoalState::SUCCEEDED);
+        return test::waitUntil(last_chunk_arrived, 2.0);
+      },
+      30.0));
+  {
+    std::lock_guard<std::mutex> lock(published.mutex);
+    published.chunks.clear();
+  }
   ASSERT_EQ(client.run(goal, 30.0), actionlib::SimpleClientGoalState::SUCCEEDED)
       << client.result()->error;
   const auto result = client.result();
@@ -100,7 +111,7 @@ TEST(FeatureNode, PublishesEverySampleOnceAndServesTheSameChunks) {
   EXPECT_EQ(result->dataset_id, readDatasetCacheInfo(files.dataset_path).id);
   EXPECT_EQ(result->model_id, fileChecksum(files.model_path));
 
-  ASSERT_TRUE(waitFor([&] { return published.size() >= chunk_count; }, 10.0))
+  ASSERT_TRUE(test::waitUntil([&] { return published.size() >= chunk_count; }, 10.0))
       << published.size() << " of " << chunk_count << " chunks arrived";
   std::vector<ftncfm_msgs::FeatureChunk> chunks;
   {
@@ -151,8 +162,7 @@ TEST(FeatureNode, PublishesEverySampleOnceAndServesTheSameChunks) {
   ChunkCollector late;
   auto late_sub = nh.subscribe<ftncfm_msgs::FeatureChunk>("/feature_node/features", 10,
                                                           &ChunkCollector::add, &late);
-  ASSERT_TRUE(waitFor([&] { return late.size() > 0; }, 10.0));
-  ros::WallDuration(0.2).sleep();
+  ASSERT_TRUE(test::waitUntil([&] { return late.size() > 0; }, 10.0));
   std::lock_guard<std::mutex> late_lock(late.mutex);
   ASSERT_EQ(late.chunks.size(), 1u);
   EXPECT_EQ(late.chunks[0].chunk_index, chunk_count - 1);

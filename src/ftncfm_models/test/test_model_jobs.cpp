@@ -107,6 +107,34 @@ TEST_F(ModelJobsTest, TrainingJobOnASubsetIsTheLibrarysTrainOnIt) {
   EXPECT_EQ(job.training.final_val_loss, reference.final_val_loss);
 }
 
+// A coreset is trained on all of its samples (even one its own split would hold out) and
+// validated on the source data set's held-out episodes.
+TEST_F(ModelJobsTest, CoresetTrainsOnAllItsSamplesValidatedOnTheSourceData) {
+  Dataset coreset = data_;
+  coreset.samples.clear();
+  for (size_t k : {0, 3, 6, 9}) coreset.samples.push_back(data_.samples[data_.train_indices[k]]);
+  coreset.train_indices = {0, 1, 2};
+  coreset.validation_indices = {3};
+  const std::string coreset_path = dir_ + "/coreset.ftncfmds";
+  saveDatasetCache(coreset, coreset_path);
+
+  TrainingJobSpec spec;
+  spec.dataset_path = coreset_path;
+  spec.validation_dataset_path = files_.dataset_path;
+  spec.checkpoint_path = dir_ + "/coreset_policy.ckpt";
+  spec.options = tinyOptions();
+  const auto job = runTrainingJob(spec, {}, nullptr);
+  EXPECT_EQ(job.train_samples, 4u);
+  EXPECT_EQ(job.validation_dataset_id, datasetId(data_));
+  ASSERT_FALSE(data_.validation_indices.empty());
+  const PolicyModel trained = PolicyModel::load(spec.checkpoint_path);
+  EXPECT_DOUBLE_EQ(job.training.final_val_loss, trained.loss(data_, data_.validation_indices));
+
+  spec.subset_indices = {0};
+  EXPECT_NE(errorOf([&] { runTrainingJob(spec, {}, nullptr); }).find("give no subset"),
+            std::string::npos);
+}
+
 TEST_F(ModelJobsTest, TrainingJobGuideBudgetAndBadFiles) {
   TrainingJobSpec spec;
   spec.dataset_path = files_.dataset_path;

@@ -56,12 +56,28 @@ class TrainNodeTest : public ::testing::Test {
         });
     client_ = std::make_unique<TrainClient>("/train_node/train_policy");
     ASSERT_TRUE(client_->connect(30.0));
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(10.0);
-    while (progress_sub_.getNumPublishers() == 0 && ros::WallTime::now() < until) {
-      ros::WallDuration(0.05).sleep();
-    }
-    ASSERT_GT(progress_sub_.getNumPublishers(), 0u);
-    ros::WallDuration(0.3).sleep();  // let the publisher side finish the connection too
+    ASSERT_TRUE(test::waitUntil([this] { return progress_sub_.getNumPublishers() > 0; }, 10.0));
+    // The subscriber counts a publisher before the node has accepted the connection, so a
+    // message sent then is lost: one-step warm-up runs until one of their messages arrives.
+    ASSERT_TRUE(test::waitUntil(
+        [this] {
+          if (!progressOf("warm_up").empty()) return true;
+          auto g = goal("warm_up", 1);
+          g.state_path = dir_ + "/warm_up.state";
+          EXPECT_EQ(client_->run(g, 30.0), actionlib::SimpleClientGoalState::SUCCEEDED);
+          return test::waitUntil([this] { return !progressOf("warm_up").empty(); }, 1.0);
+        },
+        30.0));
+  }
+
+  // Waits until run `run_name` has published its report of step `step`.
+  bool waitForStep(const std::string& run_name, uint32_t step) {
+    return test::waitUntil(
+        [&] {
+          const auto runs = progressOf(run_name);
+          return !runs.empty() && runs.back().step >= step;
+        },
+        10.0);
   }
 
   ftncfm_msgs::TrainPolicyGoal goal(const std::string& name, uint32_t budget_steps) const {
@@ -133,7 +149,7 @@ TEST_F(TrainNodeTest, PublishesProgressAndTrainsTheLibrarysWeights) {
   EXPECT_EQ(result->best_validation_loss, reference.best_val_loss);
   EXPECT_EQ(result->train_samples, data.train_indices.size());
 
-  ros::WallDuration(0.3).sleep();             // the last progress messages may still be in flight
+  ASSERT_TRUE(waitForStep("plain", 40));      // the last messages may trail the result
   const auto progress = progressOf("plain");  // run name = the checkpoint's stem
   ASSERT_EQ(progress.size(), 8u);             // every log_every = 5 steps
   for (size_t i = 0; i < progress.size(); ++i) {
@@ -175,7 +191,7 @@ TEST_F(TrainNodeTest, CancelThenResumeGivesTheUninterruptedWeights) {
   EXPECT_EQ(PolicyModel::load(g.checkpoint_path).flatParameters(),
             reference.model.flatParameters());
   EXPECT_EQ(client_->result()->final_validation_loss, reference.final_val_loss);
-  ros::WallDuration(0.3).sleep();
+  ASSERT_TRUE(waitForStep("resumed", kSteps));
   const auto resumed = progressOf("resumed");
   ASSERT_FALSE(resumed.empty());
   EXPECT_GT(resumed.front().step, cancelled_after) << "the resumed run started over";

@@ -77,7 +77,9 @@ TEST_F(RecordDemosNodeTest, RecordsBagsWithFeedbackFramesAndFinalStatus) {
   ros::ServiceClient list = nh_.serviceClient<ftncfm_msgs::ListTasks>("/record_demos/list_tasks");
   ftncfm_msgs::ListTasks srv;
   ASSERT_TRUE(list.call(srv));
-  ros::Duration(0.5).sleep();  // let the frame subscription connect
+  // Frames flow for the whole recording: once the publisher is known, losing the first few to
+  // the connection handshake does not matter.
+  ASSERT_TRUE(ftncfm::test::waitUntil([this] { return frame_sub_.getNumPublishers() > 0; }, 10.0));
 
   ftncfm_msgs::RecordDemosGoal goal;
   goal.tasks = {srv.response.names.front()};

@@ -25,11 +25,16 @@ struct TrainingJobSpec {
   // They must not be validation samples: validation stays held out (docs/algorithm.md, Data).
   std::vector<size_t> subset_indices;
   std::vector<SampleId> subset_ids;
+  // Non-empty: train on every sample of dataset_path (a coreset: none of it is held out) and
+  // validate on this data set's validation split (the source data's held-out episodes). Not
+  // together with a subset.
+  std::string validation_dataset_path;
 };
 
 struct TrainingJobResult {
   TrainingResult training;
   std::string dataset_id;  // checksum of the data set cache
+  std::string validation_dataset_id;  // of validation_dataset_path, when given
   size_t train_samples = 0;
 };
 

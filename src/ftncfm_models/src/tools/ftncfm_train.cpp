@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -20,6 +21,8 @@ namespace {
 constexpr char kUsage[] = R"(usage: ftncfm_train --data CACHE --out CHECKPOINT [options]
   --data FILE             data set cache (saveDatasetCache); trains on its train split,
                           validates on its validation split
+  --validation-data FILE  train on every sample of --data (a coreset) and validate on this
+                          data set's validation split (the source data's held-out episodes)
   --out FILE              policy checkpoint to write
   --result FILE           JSON summary (steps, seconds, stop reason, losses)
   --state FILE            training state for exact resume, written every --checkpoint-every steps
@@ -83,9 +86,10 @@ std::string weightsFingerprint(const ftncfm::models::PolicyModel& model) {
 int main(int argc, char** argv) {
   ftncfm::models::TrainingRunOptions options;
   ftncfm::models::TrainingConfig config;
-  std::string data_path, out_path, result_path, before_decay_path;
+  std::string data_path, out_path, result_path, before_decay_path, validation_path;
   const std::map<std::string, std::function<void(const std::string&)>> paths = {
       {"--data", [&](const std::string& v) { data_path = v; }},
+      {"--validation-data", [&](const std::string& v) { validation_path = v; }},
       {"--out", [&](const std::string& v) { out_path = v; }},
       {"--result", [&](const std::string& v) { result_path = v; }},
       {"--state", [&](const std::string& v) { options.config.checkpoint_path = v; }},
@@ -136,7 +140,21 @@ int main(int argc, char** argv) {
                     static_cast<long long>(step), before_decay_path.c_str());
       };
     }
-    const auto result = ftncfm::models::train(data, config);
+    std::optional<ftncfm::Dataset> validation;
+    ftncfm::DatasetCacheInfo validation_info;
+    if (!validation_path.empty()) {
+      validation = ftncfm::loadDatasetCache(validation_path, &validation_info);
+      std::printf("ftncfm_train: all %zu samples train, validation on %zu samples of %s (id %s)\n",
+                  data.samples.size(), validation->validation_indices.size(),
+                  validation_path.c_str(), validation_info.id.c_str());
+      if (validation->validation_indices.empty()) {
+        throw std::invalid_argument("--validation-data " + validation_path +
+                                    " has no validation split");
+      }
+    }
+    const auto set = validation ? ftncfm::models::TrainingSet::all(data, &*validation)
+                                : ftncfm::models::TrainingSet::split(data);
+    const auto result = ftncfm::models::train(set, config);
     result.model.save(out_path);
     std::printf("ftncfm_train: %lld steps in %.1f s (%s), best val %.5f, final val %.5f -> %s\n",
                 static_cast<long long>(result.steps), result.seconds, result.stop_reason.c_str(),
@@ -144,6 +162,9 @@ int main(int argc, char** argv) {
     if (!result_path.empty()) {
       nlohmann::json summary = {{"dataset", data_path},
                                 {"dataset_id", info.id},
+                                {"train_samples", set.train_indices.size()},
+                                {"validation_dataset", validation_path},
+                                {"validation_dataset_id", validation_info.id},
                                 {"checkpoint", out_path},
                                 {"steps", result.steps},
                                 {"seconds", result.seconds},

@@ -22,6 +22,17 @@ inline int runNodeTests(int argc, char** argv, const std::string& name) {
   return RUN_ALL_TESTS();
 }
 
+// Polls `condition` until it holds or `timeout_s` passes (wall time); returns its last value.
+// Node tests wait on conditions with this, never on fixed sleeps.
+inline bool waitUntil(const std::function<bool()>& condition, double timeout_s) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (!condition()) {
+    if (ros::WallTime::now() >= deadline) return condition();
+    ros::WallDuration(0.01).sleep();
+  }
+  return true;
+}
+
 template <typename Action>
 class ActionTestClient {
  public:
