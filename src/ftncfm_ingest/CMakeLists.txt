@@ -66,4 +66,11 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(${test_name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(${test_name} ftncfm_ingest ${OpenCV_LIBS} gtest_main)
   endforeach()
+
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_ingest_defaults test/ingest_defaults.test test/test_ingest_defaults.cpp)
+  target_link_libraries(test_ingest_defaults ftncfm_ingest_ros)
+  target_compile_definitions(test_ingest_defaults PRIVATE
+                             INGEST_CLI="$<TARGET_FILE:ftncfm_ingest_cli>")
+  add_dependencies(test_ingest_defaults ftncfm_ingest_cli)
 endif()

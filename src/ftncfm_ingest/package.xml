@@ -17,4 +17,5 @@
   <depend>opencv</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

@@ -20,7 +20,7 @@ episode_topic: /episode                               # std_msgs/String "start k
 joint_names: []                    # joints of the state, by name across all joint_state_topics;
                                    # [] = every joint of the first episode, in order of appearance
 action_source: topic               # topic | derive (action = (s_{t+1} - s_t) * rate) | auto (topic if recorded)
-action_names: [vx, vy, vz, gripper]  # names of the action topic's entries ([] = a0, a1, ...)
+action_names: []                   # names of the action topic's entries ([] = a0, a1, ...; e.g. [vx, vy, vz, gripper])
 derived_action_joints: []          # joints whose velocity is the derived action ([] = all state joints)
 
 # --- synchronization ------------------------------------------------------------------------
