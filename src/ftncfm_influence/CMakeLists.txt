@@ -32,7 +32,8 @@ add_library(ftncfm_influence
   src/influence_scheduler.cpp
   src/influence_results.cpp
   src/influence_blob.cpp
-  src/influence_job.cpp)
+  src/influence_job.cpp
+  src/influence_options.cpp)
 target_include_directories(ftncfm_influence PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_influence SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
@@ -52,6 +53,10 @@ target_link_libraries(influence_worker ftncfm_influence_ros)
 # Measuring Stage 1 on the default guide model (docs/influence.md): influence_validation
 # (docs/results/influence_validation.json) and influence_bench (docs/results/influence_bench.json,
 # with src/tools/influence_bench.py and ftncfm_models' policy_net.py on the Python side).
+add_executable(ftncfm_influence_cli src/tools/influence_main.cpp)
+set_target_properties(ftncfm_influence_cli PROPERTIES OUTPUT_NAME ftncfm_influence)
+target_link_libraries(ftncfm_influence_cli ftncfm_influence)
+install(TARGETS ftncfm_influence_cli RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 add_executable(influence_validation src/tools/influence_validation.cpp)
 target_link_libraries(influence_validation ftncfm_influence nlohmann_json::nlohmann_json)
 add_executable(influence_bench src/tools/influence_bench.cpp)
@@ -73,10 +78,13 @@ if(CATKIN_ENABLE_TESTING)
   add_executable(make_influence_fixture test/make_influence_fixture.cpp)
   target_link_libraries(make_influence_fixture ftncfm_influence)
 
-  foreach(test_name test_influence_job test_policy_problem)
+  foreach(test_name test_influence_job test_policy_problem test_influence_cli)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_link_libraries(${test_name} ftncfm_influence gtest_main)
   endforeach()
+  target_compile_definitions(test_influence_cli PRIVATE
+                             INFLUENCE_CLI="$<TARGET_FILE:ftncfm_influence_cli>")
+  add_dependencies(test_influence_cli ftncfm_influence_cli)
 
   # The nodes end to end; the same test with K = 1, 2, 3 workers, then worker death and cancel.
   add_rostest_gtest(test_influence_nodes test/influence_nodes.test test/test_influence_nodes.cpp)

@@ -2,6 +2,7 @@
 
 #include <ftncfm_msgs/InfluenceRecordArray.h>
 
+#include "ftncfm_influence/influence_options.h"
 #include "ftncfm_influence/record_conversions.h"
 #include <ftncfm_msgs/InfluenceSummary.h>
 
@@ -42,34 +43,16 @@ std::string defaultOutputPath(const std::string& dataset_path) {
 
 InfluenceCoordinatorParams InfluenceCoordinatorParams::loadFromROS(const ros::NodeHandle& nh) {
   InfluenceCoordinatorParams p;
-  LissaParams& l = p.defaults.lissa;
-  l.depth = positiveInt(nh, "lissa/depth", l.depth);
-  l.damping = getPositiveParam(nh, "lissa/damping", l.damping);
-  l.minibatch_size = positiveInt(nh, "lissa/minibatch_size", l.minibatch_size);
-  l.repeats = positiveInt(nh, "lissa/repeats", l.repeats);
-  nh.param("lissa/scale", l.scale, l.scale);
-  if (l.scale < 0) throw std::invalid_argument("parameter lissa/scale must be >= 0 (0 = auto)");
-  l.scale_margin = getPositiveParam(nh, "lissa/scale_margin", l.scale_margin);
-  l.power_iterations = positiveInt(nh, "lissa/power_iterations", l.power_iterations);
-  l.power_batch_size = positiveInt(nh, "lissa/power_batch_size", l.power_batch_size);
+  // The job's options through the table the ftncfm_influence command shares (lissa/depth, ...).
+  ftncfm_ros::loadTextParameters(nh, influenceOptionNames(),
+                                 [&p](const std::string& name, const std::vector<std::string>& v) {
+                                   setInfluenceOption(p.defaults, name, v);
+                                 });
   try {
-    l.hessian = hessianKindFromName(
-        ftncfm_ros::getParam<std::string>(nh, "lissa/hessian", hessianKindName(l.hessian)));
-  } catch (const std::invalid_argument&) {
-    throw std::invalid_argument("parameter lissa/hessian must be gauss_newton or exact");
+    p.defaults.validateOptions();
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument("parameters under " + nh.getNamespace() + ": " + error.what());
   }
-  int seed = static_cast<int>(l.seed);
-  nh.param("lissa/seed", seed, seed);
-  if (seed < 0) throw std::invalid_argument("parameter lissa/seed must be >= 0");
-  l.seed = static_cast<uint64_t>(seed);
-  p.defaults.chunk_size =
-      static_cast<uint32_t>(positiveInt(nh, "chunk_size", p.defaults.chunk_size));
-  p.defaults.chunks_per_shard =
-      static_cast<uint32_t>(positiveInt(nh, "chunks_per_shard", p.defaults.chunks_per_shard));
-  p.defaults.elite_fraction = getPositiveParam(nh, "elite_fraction", p.defaults.elite_fraction);
-  if (p.defaults.elite_fraction > 1) throw std::invalid_argument("elite_fraction must be <= 1");
-  p.defaults.heartbeat_timeout =
-      getPositiveParam(nh, "heartbeat_timeout", p.defaults.heartbeat_timeout);
   p.no_worker_timeout = getPositiveParam(nh, "no_worker_timeout", p.no_worker_timeout);
   p.retry_after = getPositiveParam(nh, "retry_after", p.retry_after);
   p.max_blob_piece_bytes = static_cast<uint32_t>(

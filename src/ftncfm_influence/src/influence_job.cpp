@@ -24,6 +24,10 @@ BlobInfo describeBlob(const std::string& path) {
 void InfluenceJobParams::validate() const {
   if (dataset_path.empty()) throw std::invalid_argument("dataset_path is empty");
   if (model_path.empty()) throw std::invalid_argument("model_path is empty");
+  validateOptions();
+}
+
+void InfluenceJobParams::validateOptions() const {
   if (chunk_size == 0) throw std::invalid_argument("chunk_size must be positive");
   if (chunks_per_shard == 0) throw std::invalid_argument("chunks_per_shard must be positive");
   if (!(elite_fraction > 0 && elite_fraction <= 1)) {
@@ -33,6 +37,15 @@ void InfluenceJobParams::validate() const {
   if (lissa.depth <= 0) throw std::invalid_argument("lissa depth must be positive");
   if (lissa.minibatch_size <= 0) throw std::invalid_argument("lissa minibatch_size must be > 0");
   if (lissa.repeats <= 0) throw std::invalid_argument("lissa repeats must be positive");
+  if (!(lissa.damping > 0)) throw std::invalid_argument("lissa damping must be positive");
+  if (!(lissa.scale >= 0)) throw std::invalid_argument("lissa scale must be >= 0 (0 = auto)");
+  if (!(lissa.scale_margin > 0)) throw std::invalid_argument("lissa scale_margin must be positive");
+  if (lissa.power_iterations <= 0) {
+    throw std::invalid_argument("lissa power_iterations must be positive");
+  }
+  if (lissa.power_batch_size <= 0) {
+    throw std::invalid_argument("lissa power_batch_size must be positive");
+  }
 }
 
 InfluenceScoringJob::InfluenceScoringJob(const InfluenceJobParams& params,
@@ -146,10 +159,18 @@ std::vector<double> InfluenceScoringJob::scoreShard(
   return engine_->score(s.samples, tasks_[s.task].s_val, params_.chunk_size, after_chunk);
 }
 
-void InfluenceScoringJob::scoreAllLocally(const std::string& worker, const CancelToken& cancel) {
+void InfluenceScoringJob::scoreAllLocally(const std::string& worker, const CancelToken& cancel,
+                                          const ProgressSink& progress) {
   const auto check = [&cancel](size_t, size_t) { cancel.throwIfCancelled(); };
   for (auto shard = scheduler_.assign(worker, 0.0); shard; shard = scheduler_.assign(worker, 0.0)) {
     acceptResult(*shard, scoreShard(*shard, check), worker);
+    if (progress) {
+      Progress p;
+      p.stage = "scoring";
+      p.done = samples_scored_;
+      p.total = total_samples_;
+      progress(p);
+    }
   }
 }
 

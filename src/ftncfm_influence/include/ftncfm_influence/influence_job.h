@@ -28,8 +28,10 @@ struct InfluenceJobParams {
   double elite_fraction = 0.05;    // top fraction per task, at least one
   double heartbeat_timeout = 5.0;  // seconds; see ShardScheduler
 
-  // Throws std::invalid_argument naming the bad field.
+  // Throws std::invalid_argument naming the bad field: validateOptions() and the paths.
   void validate() const;
+  // Every field but the paths (for defaults read before a goal names the files).
+  void validateOptions() const;
 };
 
 // A file the job serves to workers.
@@ -75,7 +77,9 @@ class InfluenceScoringJob {
   // In-process scoring of one shard, and of all open shards under the name `worker`.
   std::vector<double> scoreShard(uint32_t shard,
                                  const InfluenceEngine::ChunkCallback& after_chunk = {}) const;
-  void scoreAllLocally(const std::string& worker, const CancelToken& cancel);
+  // `progress` (stage "scoring", done / total = samples) after every shard.
+  void scoreAllLocally(const std::string& worker, const CancelToken& cancel,
+                       const ProgressSink& progress = {});
 
   bool complete() const { return scheduler_.done(); }
   // Records with elites per task, the shard log and the diagnostics; throws std::logic_error if a
