@@ -5,21 +5,23 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS ftncfm_core)
 find_package(nlohmann_json 3 REQUIRED)
 
 # Stage 2 (instruction parsing, templates, counterexamples, refinement) lands here. The parsing
 # library is ROS-free and Torch-free so any tool or node can use it.
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ftncfm_contrast)
+  LIBRARIES ftncfm_contrast
+  CATKIN_DEPENDS ftncfm_core)
 
 add_library(ftncfm_contrast
   src/tokenizer.cpp src/lexicon.cpp src/data_dir.cpp src/instruction_parse.cpp src/noun_phrase.cpp
   src/phrase_chunker.cpp src/instruction_parser.cpp src/parse_json.cpp src/scene_match.cpp
-  src/language_counterexample.cpp)
+  src/language_counterexample.cpp src/refinement.cpp)
 target_include_directories(ftncfm_contrast PUBLIC include PRIVATE src)
-target_link_libraries(ftncfm_contrast PUBLIC nlohmann_json::nlohmann_json)
+target_include_directories(ftncfm_contrast SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(ftncfm_contrast PUBLIC nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
 # The source-tree lexicon, for tests and workspace tools; installed nodes use the share folder.
 set_source_files_properties(src/data_dir.cpp PROPERTIES
   COMPILE_DEFINITIONS "FTNCFM_CONTRAST_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/data\"")
@@ -33,7 +35,8 @@ install(DIRECTORY data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   set(contrast_test_data "FTNCFM_CONTRAST_TEST_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/test/data\"")
-  foreach(t test_instruction_parser test_lexicon test_language_counterexample test_scene_match)
+  foreach(t test_instruction_parser test_lexicon test_language_counterexample test_scene_match
+      test_refinement)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_link_libraries(${t} ftncfm_contrast gtest_main)
     target_compile_definitions(${t} PRIVATE ${contrast_test_data})

@@ -8,6 +8,8 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- The weights-to-probabilities mapping the refinement shares with stage 3. -->
+  <depend>ftncfm_core</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <!-- parse_json.h includes nlohmann/json.hpp -->
   <build_export_depend>nlohmann-json3-dev</build_export_depend>

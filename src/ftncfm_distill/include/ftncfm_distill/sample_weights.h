@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/sampling_probabilities.h"
+
 namespace ftncfm {
 namespace distill {
 
@@ -23,12 +25,8 @@ struct SampleWeights {
 // std::invalid_argument on a field other than base_score or refined_weight.
 SampleWeights readSampleWeights(const std::string& path, const std::string& field = "base_score");
 
-// The default mapping of one group of N weights (stage 3 applies it per task, see docs/distill.md):
-//   p_i = max(w_i, 0) / sum_j max(w_j, 0)      (uniform 1/N when every w_j <= 0)
-//   p_i <- (1 - gamma) p_i + gamma / N
-// Sums to 1; every p_i >= gamma / N. Throws std::invalid_argument on gamma outside [0, 1] or a
-// non-finite weight; empty in, empty out.
-std::vector<double> samplingProbabilities(const std::vector<double>& weights, double gamma = 0.05);
+// The weights-to-probabilities mapping (ftncfm_core/sampling_probabilities.h), applied per task.
+using ftncfm::samplingProbabilities;
 
 }  // namespace distill
 }  // namespace ftncfm
