@@ -48,6 +48,9 @@ source "$root/scripts/pinned_kernels.sh"
 export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=17179869184}"
 mkdir -p "$out"
 study_start=$(date +%s)
+# The commit the study ran from (and whether the tree had uncommitted changes), for the results.
+study_commit="$(git -C "$root" rev-parse HEAD 2>/dev/null || echo unknown)"
+git -C "$root" diff --quiet HEAD 2>/dev/null || study_commit="$study_commit+dirty"
 log() { echo "[baseline $(date +%H:%M:%S)] $*"; }
 
 log "1/6 benchmark demonstrations (cached in $data/benchmark)"
@@ -148,6 +151,6 @@ variants=()
 [ "$EVALUATE_BEFORE_DECAY" = 1 ] && variants=(--variants +before_decay)
 /usr/bin/python3 "$root/scripts/full_data_results.py" --dir "$out" --seeds $SEEDS \
   --episodes "$EPISODES" --control-episodes "$CONTROL_EPISODES" "${summary[@]}" \
-  --seed-range "$SEED_RANGE" --eval-seed-base "$SEED_BASE" \
+  --seed-range "$SEED_RANGE" --eval-seed-base "$SEED_BASE" --commit "$study_commit" \
   --wall-seconds "$(($(date +%s) - study_start))" "${variants[@]}"
 log "done: ${summary[1]} ($(($(date +%s) - study_start)) s of wall time in this invocation)"

@@ -56,6 +56,7 @@ def main():
     parser.add_argument("--seed-range", required=True, help="development or reporting")
     parser.add_argument("--eval-seed-base", type=int, required=True)
     parser.add_argument("--wall-seconds", type=float, help="the study's wall time so far")
+    parser.add_argument("--commit", help="the commit the study ran from (default: HEAD now)")
     parser.add_argument("--variants", nargs="*", default=[],
                         help="label suffixes also summarized per seed (e.g. +before_decay)")
     args = parser.parse_args()
@@ -112,8 +113,8 @@ def main():
         "seed_range": {"name": args.seed_range, "train_seeds": args.seeds,
                        "eval_seed_base": args.eval_seed_base},
         "dataset_id": trainings[first]["dataset_id"],
-        "commit": subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True,
-                                 text=True).stdout.strip(),
+        "commit": args.commit or subprocess.run(["git", "rev-parse", "HEAD"],
+                                                capture_output=True, text=True).stdout.strip(),
         "recipe": trainings[first].get("recipe"),
         "kernel_environment": {k: os.environ.get(k) for k in
                                ("ATEN_CPU_CAPABILITY", "ONEDNN_MAX_CPU_ISA", "OPENBLAS_CORETYPE")},

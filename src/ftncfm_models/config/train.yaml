@@ -3,24 +3,28 @@
 # back to the value here. Not parameters: seed (the goal's seed is used as given), and the paths
 # (data set, checkpoint, training state, resume), which every goal names.
 
-# --- optimizer: AdamW on all parameters, constant learning rate (docs/algorithm.md defaults) ---------------
-lr: 1.0e-4               # learning rate (goal: learning_rate)
+# The defaults are the recipe of record (docs/results.md, "Training settings"; docs/results/
+# full_data.json "recipe"), so a coreset trained through this node uses it; the library's own
+# defaults (training.h) are the starting points of docs/algorithm.md.
+
+# --- optimizer: AdamW on all parameters ---------------------------------------------------------
+lr: 5.0e-4               # learning rate (goal: learning_rate)
 weight_decay: 1.0e-2     # AdamW decoupled weight decay
-batch: 256               # samples per step; the training set size when smaller (goal: batch_size)
+batch: 64                # samples per step; the training set size when smaller (goal: batch_size)
 threads: 1               # torch threads (goal: threads)
 
 # --- convergence rule (docs/algorithm.md): stop when the validation MSE has not fallen min_improvement below
 # its reference for `patience` evaluations in a row, or at max_steps ---------------------------
 eval_every: 100          # steps between validation losses (goal: eval_every)
-patience: 10             # evaluations (goal: patience)
+patience: 20             # evaluations (goal: patience)
 min_improvement: 0.01    # relative, 0.01 = 1 %
-max_steps: 20000         # step cap (goal: max_steps)
+max_steps: 16000         # step cap (goal: max_steps)
 
 # --- learning-rate decay at the end of training: at a plateau the rate is multiplied by
 # lr_decay_factor and training goes on under the same rule, up to lr_decays times -------------
-lr_decays: 0             # 0 = constant learning rate
+lr_decays: 1             # 0 = constant learning rate
 lr_decay_factor: 0.1     # (0, 1)
-lr_decay_latest_step: 0  # steps: the first decay at the latest here (0 = at a plateau only)
+lr_decay_latest_step: 12000  # steps: the first decay at the latest here (0 = at a plateau only)
 
 # --- fixed budgets instead of the rule ----------------------------------------------------------
 budget_steps: 0          # > 0: train exactly this many steps (goal: budget_steps)
@@ -30,7 +34,7 @@ guide_fraction: 0.10     # guide budget as a fraction of the standard budget (go
 # --- data, reporting, training state -------------------------------------------------------------
 augment_shift: 0         # pixels: random image shifts of up to this many in x and y (0 = off)
 log_every: 50            # steps between ~training_progress messages (and log lines)
-checkpoint_every: 1000   # steps between training-state writes (0 = only at the end and on cancel)
+checkpoint_every: 200    # steps between training-state writes (0 = only at the end and on cancel)
 
 # --- model architecture (ModelConfig, docs/models.md). Unset = ModelConfig's default in
 # ftncfm_core/model_config.h (shown as of writing), so a changed default applies here too ---------

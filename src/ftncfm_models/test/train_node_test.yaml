@@ -9,6 +9,7 @@ feedforward: 32
 action_hidden: 16
 max_tokens: 6
 batch: 16
+lr: 1.0e-4     # the library default, which the test's reference run uses (config/train.yaml has the recipe)
 eval_every: 10
 log_every: 5
 checkpoint_every: 0
