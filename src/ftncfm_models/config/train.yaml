@@ -44,6 +44,7 @@ checkpoint_every: 200    # steps between training-state writes (0 = only at the 
 # cnn_strides: []                 # 1 or 2 per conv; [] = the encoder's default (model_config.h)
 # coordinate_channels: true       # append x/y ramps to the RGB input
 # keypoints: 16                   # keypoint encoders only
+# film_condition: mean            # film_keypoints: mean | ordered (the word slots in order)
 # d_model: 64                     # token width = size of e
 # heads: 4
 # layers: 2                       # Transformer encoder layers

@@ -33,6 +33,10 @@ void ModelConfig::validate() const {
     if (s != 1 && s != 2) throw std::invalid_argument("ModelConfig.cnn_strides[] must be 1 or 2");
   }
   if (image_encoder != "cnn_patches") requirePositive(keypoints, "keypoints");
+  if (film_condition != "mean" && film_condition != "ordered") {
+    throw std::invalid_argument("ModelConfig.film_condition '" + film_condition +
+                                "' is not one of mean, ordered");
+  }
   requirePositive(d_model, "d_model");
   requirePositive(heads, "heads");
   if (d_model % heads != 0) {

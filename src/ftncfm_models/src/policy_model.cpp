@@ -35,6 +35,7 @@ nlohmann::json configJson(const ModelConfig& c) {
           {"cnn_strides", c.cnn_strides},
           {"coordinate_channels", c.coordinate_channels},
           {"keypoints", c.keypoints},
+          {"film_condition", c.film_condition},
           {"d_model", c.d_model},
           {"heads", c.heads},
           {"layers", c.layers},
@@ -59,6 +60,8 @@ ModelConfig configFromJson(const nlohmann::json& j) {
   if (j.contains("cnn_strides")) j.at("cnn_strides").get_to(c.cnn_strides);
   j.at("coordinate_channels").get_to(c.coordinate_channels);
   j.at("keypoints").get_to(c.keypoints);
+  // Checkpoints written before the option existed condition on the mean word embedding.
+  if (j.contains("film_condition")) j.at("film_condition").get_to(c.film_condition);
   j.at("d_model").get_to(c.d_model);
   j.at("heads").get_to(c.heads);
   j.at("layers").get_to(c.layers);

@@ -246,6 +246,29 @@ PolicyNetImpl::PolicyNetImpl(const ModelConfig& config) : config_(config) {
       "head", torch::nn::Sequential(torch::nn::Linear(config_.d_model, config_.action_hidden),
                                     torch::nn::ReLU(),
                                     torch::nn::Linear(config_.action_hidden, config_.action_dim)));
+  // Registered last, so every other parameter is drawn exactly as without the option.
+  if (config_.orderedFilmCondition()) {
+    ordered_condition_ = register_module(
+        "ordered_condition",
+        torch::nn::Linear(config_.max_instruction_tokens * config_.d_model, config_.d_model));
+  }
+}
+
+torch::Tensor PolicyNetImpl::instructionCondition(const torch::Tensor& words,
+                                                  const torch::Tensor& padding_mask) {
+  const auto real = padding_mask.logical_not().unsqueeze(2).to(words.dtype());
+  if (!ordered_condition_) {
+    // Mean embedding of the instruction's real words: what the image encoder should look for.
+    return (words * real).sum(1) / real.sum(1).clamp_min(1.0);
+  }
+  // The word slots in order, padding zeroed, padded up to max_instruction_tokens.
+  const int64_t missing = config_.max_instruction_tokens - words.size(1);
+  auto slots = words * real;
+  if (missing > 0) {
+    slots = torch::nn::functional::pad(slots,
+                                       torch::nn::functional::PadFuncOptions({0, 0, 0, missing}));
+  }
+  return ordered_condition_->forward(slots.flatten(1));
 }
 
 torch::Tensor PolicyNetImpl::embed(const torch::Tensor& images, const torch::Tensor& tokens,
@@ -253,11 +276,7 @@ torch::Tensor PolicyNetImpl::embed(const torch::Tensor& images, const torch::Ten
   const int64_t n = images.size(0);
   const auto words = word_embedding_->forward(tokens);  // (N, T, d)
   torch::Tensor condition;
-  if (image_->conditioned()) {
-    // Mean embedding of the instruction's real words: what the image encoder should look for.
-    const auto real = padding_mask.logical_not().unsqueeze(2).to(words.dtype());
-    condition = (words * real).sum(1) / real.sum(1).clamp_min(1.0);
-  }
+  if (image_->conditioned()) condition = instructionCondition(words, padding_mask);
   const auto image_tokens = image_->forward(images, condition);  // (Li, N, d)
   const auto word_tokens = words.transpose(0, 1) + word_position_;
   std::vector<torch::Tensor> sequence = {cls_.expand({1, n, config_.d_model})};

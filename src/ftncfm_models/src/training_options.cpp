@@ -59,6 +59,7 @@ const std::map<std::string, Setter>& setters() {
       {"coordinate_channels",
        [](auto& o, const auto& v) { o.config.model.coordinate_channels = switchValue(v); }},
       {"keypoints", [](auto& o, const auto& v) { o.config.model.keypoints = std::stoi(v); }},
+      {"film_condition", [](auto& o, const auto& v) { o.config.model.film_condition = v; }},
       {"d_model", [](auto& o, const auto& v) { o.config.model.d_model = std::stoi(v); }},
       {"heads", [](auto& o, const auto& v) { o.config.model.heads = std::stoi(v); }},
       {"layers", [](auto& o, const auto& v) { o.config.model.layers = std::stoi(v); }},

@@ -10,6 +10,7 @@
 #include "ftncfm_core/image_resize.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_models/policy_model.h"
+#include "ftncfm_models/policy_net.h"
 #include "ftncfm_models/test_support/tiny_model.h"
 #include "ftncfm_models/torch_policy.h"
 
@@ -149,6 +150,45 @@ TEST_F(PolicyModelTest, EveryImageEncoderWorksAndRoundTrips) {
       for (float a : action) EXPECT_TRUE(std::isfinite(a));
     }
   }
+}
+
+// The ordered FiLM condition tells word order apart, the mean one cannot; the option adds its
+// Linear without changing how any other parameter is drawn; it survives a checkpoint.
+TEST_F(PolicyModelTest, OrderedFilmConditionSeesWordOrder) {
+  auto config = test::tinyModelConfig();
+  config.image_encoder = "film_keypoints";
+  config.keypoints = 4;
+  config.cnn_strides = {2, 1};
+  auto mean = PolicyModel::forData(config, data_, data_.train_indices, 2);
+  config.film_condition = "ordered";
+  auto ordered = PolicyModel::forData(config, data_, data_.train_indices, 2);
+
+  // Two instructions with the same words in another order (ids 2..4, one padded slot).
+  const auto tokens = torch::tensor({2, 3, 4, 0, 4, 3, 2, 0}, torch::kLong).view({2, 4});
+  const auto padding = tokens.eq(0);
+  for (PolicyModel* model : {&mean, &ordered}) {
+    PolicyNetImpl& net = model->net();
+    torch::NoGradGuard no_grad;
+    const auto words = net.named_modules()["word_embedding"]->as<torch::nn::Embedding>()->forward(
+        tokens);
+    const auto c = net.instructionCondition(words, padding);
+    ASSERT_EQ(c.sizes(), (std::vector<int64_t>{2, config.d_model}));
+    const bool same = torch::allclose(c[0], c[1], 1e-6, 1e-6);
+    EXPECT_EQ(same, model == &mean) << model->config().film_condition;
+  }
+  // Every parameter of the mean model exists, equal, in the ordered one (drawn before the new one).
+  const auto a = mean.net().named_parameters(), b = ordered.net().named_parameters();
+  EXPECT_EQ(b.size(), a.size() + 2);  // ordered_condition.weight and .bias
+  for (const auto& item : a) {
+    ASSERT_TRUE(b.contains(item.key())) << item.key();
+    EXPECT_TRUE(torch::equal(item.value(), b[item.key()])) << item.key();
+  }
+  ordered.save(path("ordered.ckpt"));
+  const auto loaded = PolicyModel::load(path("ordered.ckpt"));
+  EXPECT_EQ(loaded.config().film_condition, "ordered");
+  EXPECT_EQ(loaded.predict(observationsOf(data_)), ordered.predict(observationsOf(data_)));
+  config.film_condition = "sideways";
+  EXPECT_THROW(PolicyModel::forData(config, data_, data_.train_indices, 2), std::invalid_argument);
 }
 
 TEST_F(PolicyModelTest, BrokenCheckpointsGiveClearErrors) {

@@ -99,8 +99,12 @@ TEST_F(PythonPortTest, EveryPortedEncoderMatchesCpp) {
       continue;  // not an encoder of this C++ build
     }
     dirs.push_back(exportModel(config, encoder));
+    if (encoder == "film_keypoints") {
+      config.film_condition = "ordered";
+      dirs.push_back(exportModel(config, "film_keypoints_ordered"));
+    }
   }
-  ASSERT_GE(dirs.size(), 2u);
+  ASSERT_GE(dirs.size(), 3u);
   const auto run = runParity(dirs);  // one Python start for all
   EXPECT_EQ(run.status, 0) << run.output;
   size_t ok = 0;

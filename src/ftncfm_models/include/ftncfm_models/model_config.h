@@ -30,6 +30,12 @@ struct ModelConfig {
   std::vector<int> cnn_strides;
   bool coordinate_channels = true;  // append x/y ramps to the RGB input (CoordConv)
   int keypoints = 16;               // cnn_keypoints only
+  // film_keypoints: what the FiLM layers are conditioned on. "mean": the mean embedding of the
+  // instruction's words (order-blind: "cylinder on the plate" = "plate on the cylinder").
+  // "ordered": one Linear over the embeddings of the max_instruction_tokens word slots in order
+  // (padding zeroed), so the condition can tell the object to pick from the place to put it
+  // (docs/results.md, lever 2).
+  std::string film_condition = "mean";
 
   int d_model = 64;  // token width, and the size of e
   int heads = 4;
@@ -47,6 +53,9 @@ struct ModelConfig {
 
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
+  bool orderedFilmCondition() const {
+    return image_encoder == "film_keypoints" && film_condition == "ordered";
+  }
   int cnnStride(size_t layer) const;  // cnn_strides[layer], or the default rule above
 };
 

@@ -94,6 +94,9 @@ class PolicyNetImpl : public torch::nn::Module {
   // MSE on normalized actions, mean over samples and action dimensions.
   torch::Tensor loss(const Batch& batch) { return torch::mse_loss(forward(batch), batch.action); }
   const ModelConfig& config() const { return config_; }
+  // The FiLM condition of film_keypoints (ModelConfig::film_condition) from the word embeddings
+  // (N, T, d) and the padding mask (N, T): (N, d).
+  torch::Tensor instructionCondition(const torch::Tensor& words, const torch::Tensor& padding_mask);
 
  private:
   ModelConfig config_;
@@ -104,6 +107,7 @@ class PolicyNetImpl : public torch::nn::Module {
   torch::Tensor cls_;  // (1, 1, d_model), the pooled token that becomes e
   torch::nn::TransformerEncoder transformer_{nullptr};
   torch::nn::Sequential head_{nullptr};
+  torch::nn::Linear ordered_condition_{nullptr};  // film_condition "ordered" only
 };
 TORCH_MODULE(PolicyNet);
 

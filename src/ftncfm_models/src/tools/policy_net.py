@@ -104,6 +104,11 @@ class PolicyNet(nn.Module):
         self.transformer = nn.TransformerEncoder(layer, c["layers"], enable_nested_tensor=False)
         self.head = nn.Sequential(nn.Linear(d, c["action_hidden"]), nn.ReLU(),
                                   nn.Linear(c["action_hidden"], c["action_dim"]))
+        if c.get("film_condition", "mean") not in ("mean", "ordered"):
+            raise ValueError("film_condition %r is not ported" % c["film_condition"])
+        self.ordered_condition = None
+        if c["image_encoder"] == "film_keypoints" and c.get("film_condition", "mean") == "ordered":
+            self.ordered_condition = nn.Linear(c["max_instruction_tokens"] * d, d)
 
     def forward(self, images, tokens, padding_mask, state):
         n = images.shape[0]
@@ -112,7 +117,14 @@ class PolicyNet(nn.Module):
         condition = None
         if self.image.film is not None:
             real = padding_mask.logical_not().unsqueeze(2).to(words.dtype)
-            condition = (words * real).sum(1) / real.sum(1).clamp_min(1.0)
+            if self.ordered_condition is None:
+                condition = (words * real).sum(1) / real.sum(1).clamp_min(1.0)
+            else:  # the word slots in order, padding zeroed, padded to max_instruction_tokens
+                slots = words * real
+                missing = self.c["max_instruction_tokens"] - slots.shape[1]
+                if missing > 0:
+                    slots = torch.nn.functional.pad(slots, (0, 0, 0, missing))
+                condition = self.ordered_condition(slots.flatten(1))
         image_tokens = self.image(images, condition)
         sequence = [self.cls.expand(1, n, d)]
         leading = 1
