@@ -9,7 +9,9 @@ test_depend). Prints each violation and exits 1 if there is any; writes a JUnit 
 import os
 import sys
 import xml.etree.ElementTree as ET
-from xml.sax.saxutils import escape
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from junit import write_result  # noqa: E402
 
 LAYERS = [
     "ftncfm_msgs",
@@ -89,16 +91,8 @@ def main(argv):
     if not problems:
         print(f"layering: {len(found)} packages, every ftncfm dependency points down")
     if len(argv) > 2:
-        failure = ("<failure message=\"%s\">%s</failure>" % (
-            escape(problems[0], {'"': "&quot;"}), escape("\n".join(problems)))
-                   if problems else "")
-        os.makedirs(os.path.dirname(os.path.abspath(argv[2])), exist_ok=True)
-        with open(argv[2], "w") as out:
-            out.write('<?xml version="1.0" encoding="UTF-8"?>\n'
-                      f'<testsuite name="package_layers" tests="1" failures="{int(bool(problems))}"'
-                      ' errors="0" skipped="0">\n'
-                      f'  <testcase classname="ftncfm_bringup.package_layers" name="no_upward_edges">'
-                      f'{failure}</testcase>\n</testsuite>\n')
+        write_result(argv[2], "package_layers", "ftncfm_bringup.package_layers", "no_upward_edges",
+                     problems)
     return 1 if problems else 0
 
 

@@ -13,4 +13,6 @@
   <exec_depend>roslaunch</exec_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
+  <!-- scripts/check_recipe.py reads config/train.yaml -->
+  <test_depend>python3-yaml</test_depend>
 </package>
