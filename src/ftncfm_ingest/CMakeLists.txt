@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs)
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs
+  topic_tools)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -15,11 +16,12 @@ find_package(nlohmann_json 3 REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ftncfm_ingest ftncfm_ingest_ros
-  CATKIN_DEPENDS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs
+  CATKIN_DEPENDS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs topic_tools
   DEPENDS OpenCV)
 
 add_library(ftncfm_ingest
   src/bag_ingest.cpp
+  src/serialized_bounds.cpp
   src/episode_assembly.cpp
   src/image_decode.cpp
   src/ingest_params.cpp
@@ -60,12 +62,14 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(test_name test_ingest_parts test_bag_ingest test_sample_bag_writer)
+  foreach(test_name test_ingest_parts test_bag_ingest test_sample_bag_writer
+      test_serialized_bounds)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     # The tests encode images themselves (cv::imencode) to feed the decoder.
     target_include_directories(${test_name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(${test_name} ftncfm_ingest ${OpenCV_LIBS} gtest_main)
   endforeach()
+  target_include_directories(test_serialized_bounds PRIVATE src)  # an internal header
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_ingest_defaults test/ingest_defaults.test test/test_ingest_defaults.cpp)

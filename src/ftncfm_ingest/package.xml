@@ -12,6 +12,8 @@
   <depend>ftncfm_ros</depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>
+  <!-- ShapeShifter: the synthetic bag writer records a damaged message for the fault tests -->
+  <depend>topic_tools</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
   <depend>opencv</depend>

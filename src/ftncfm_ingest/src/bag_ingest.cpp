@@ -28,6 +28,7 @@
 #include "ftncfm_ingest/ingest.h"
 #include "ftncfm_ingest/task_resolver.h"
 #include "ftncfm_ingest/validation_split.h"
+#include "serialized_bounds.h"
 
 namespace ftncfm::ingest {
 namespace {
@@ -65,6 +66,26 @@ std::string IngestReport::summary() const {
 }
 
 namespace {
+
+// Deserializes after checking every length field against the bytes the message has (a corrupt
+// length would otherwise allocate what it says, or overrun): every decode error becomes an
+// std::invalid_argument, which the caller turns into an IngestError with bag, topic, time and
+// episode under the bad-episode policy.
+template <typename T>
+boost::shared_ptr<T> instantiate(const rosbag::MessageInstance& m) {
+  std::vector<uint8_t> bytes(m.size());
+  ros::serialization::OStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  m.write(stream);
+  checkSerializedBounds(m.getDataType(), bytes.data(), bytes.size());
+  boost::shared_ptr<T> msg;
+  try {
+    msg = m.instantiate<T>();
+  } catch (const std::exception& e) {  // ros::serialization::StreamOverrunException & co.
+    throw std::invalid_argument("cannot deserialize a " + m.getDataType() + ": " + e.what());
+  }
+  if (!msg) throw std::invalid_argument("cannot deserialize a " + m.getDataType());
+  return msg;
+}
 
 namespace fs = std::filesystem;
 
@@ -283,10 +304,9 @@ std::vector<MarkedSpan> BagIngestor::readMarkers() {
   rosbag::View view(bag_, rosbag::TopicQuery(p_.episode_topic));
   for (const rosbag::MessageInstance& m : view) {
     const int64_t t = static_cast<int64_t>(m.getTime().toNSec());
-    const auto msg = m.instantiate<std_msgs::String>();
     Marker marker;
     try {
-      marker = parseMarker(msg ? msg->data : "");
+      marker = parseMarker(instantiate<std_msgs::String>(m)->data);
     } catch (const std::invalid_argument& e) {
       fail(p_.episode_topic, toSeconds(t), e.what());
     }
@@ -368,12 +388,16 @@ void BagIngestor::route(const rosbag::MessageInstance& m, Role role, int64_t t) 
         }
       } else if (role == Role::kInstruction || role == Role::kTask || role == Role::kScene) {
         // Outside any episode: context published just before a start marker belongs to it.
-        const auto msg = m.instantiate<std_msgs::String>();
-        const std::string text = msg ? trim(msg->data) : "";
-        if (role == Role::kInstruction) pending_instruction_ = text;
-        if (role == Role::kTask) pending_task_ = text;
+        std::string data;
+        try {
+          data = instantiate<std_msgs::String>(m)->data;
+        } catch (const std::invalid_argument& e) {  // no episode to skip: the bag fails
+          throw IngestError(path_, m.getTopic(), toSeconds(t), e.what());
+        }
+        if (role == Role::kInstruction) pending_instruction_ = trim(data);
+        if (role == Role::kTask) pending_task_ = trim(data);
         if (role == Role::kScene) {
-          pending_scene_ = msg ? msg->data : "";
+          pending_scene_ = data;
           pending_has_scene_ = true;
         }
         return;
@@ -392,7 +416,8 @@ void BagIngestor::route(const rosbag::MessageInstance& m, Role role, int64_t t) 
   } catch (const IngestError& e) {
     reject(*ep_, e);
   } catch (const std::invalid_argument& e) {
-    reject(*ep_, IngestError(path_, m.getTopic(), toSeconds(t), e.what()));
+    reject(*ep_, IngestError(path_, m.getTopic(), toSeconds(t),
+                             "episode " + std::to_string(ep_->index) + ": " + e.what()));
   }
 }
 
@@ -441,12 +466,6 @@ std::vector<std::string> BagIngestor::selectedJoints() const {
   return c_.dataset.state_names;  // empty until the first episode fixed them
 }
 
-template <typename T>
-boost::shared_ptr<T> instantiate(const rosbag::MessageInstance& m) {
-  auto msg = m.instantiate<T>();
-  if (!msg) throw std::invalid_argument("cannot deserialize a " + m.getDataType());
-  return msg;
-}
 
 void requireFinite(const std::vector<float>& values, const std::string& what) {
   for (size_t i = 0; i < values.size(); ++i) {

@@ -8,6 +8,9 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/Joy.h>
 #include <std_msgs/String.h>
+#include <topic_tools/shape_shifter.h>
+
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -106,6 +109,25 @@ sensor_msgs::CompressedImage compressedImage(const SyntheticEpisode& e, uint32_t
   return msg;
 }
 
+// The message's bytes as recorded, except the name array's count (right after the header), which
+// claims 2^30 entries: what a damaged recording looks like to a decoder.
+void writeWithCorruptNameCount(rosbag::Bag& bag, const std::string& topic, const ros::Time& t,
+                               const sensor_msgs::JointState& js) {
+  std::vector<uint8_t> bytes(ros::serialization::serializationLength(js));
+  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  ros::serialization::serialize(out, js);
+  const size_t count_at = 4 + 8 + 4 + js.header.frame_id.size();  // seq, stamp, frame_id
+  const uint32_t huge = 1u << 30;
+  std::memcpy(bytes.data() + count_at, &huge, 4);
+  topic_tools::ShapeShifter raw;
+  raw.morph(ros::message_traits::MD5Sum<sensor_msgs::JointState>::value(),
+            ros::message_traits::DataType<sensor_msgs::JointState>::value(),
+            ros::message_traits::Definition<sensor_msgs::JointState>::value(), "");
+  ros::serialization::IStream in(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  raw.read(in);
+  bag.write(topic, t, raw);
+}
+
 }  // namespace
 
 void SyntheticBagWriter::write(const SyntheticEpisode& e) {
@@ -144,7 +166,11 @@ void SyntheticBagWriter::write(const SyntheticEpisode& e) {
         js.velocity.push_back(0.0);
         ++joint;
       }
-      bag.write(topic, t, js);
+      if (s == e.corrupt_length_step) {
+        writeWithCorruptNameCount(bag, topic, t, js);
+      } else {
+        bag.write(topic, t, js);
+      }
     }
     if (e.action) {
       sensor_msgs::Joy joy;

@@ -317,6 +317,10 @@ TEST_F(BagIngestTest, BadEpisodesFailOrAreSkipped) {
        "timestamps go backwards"},
       {"no_instruction", [](SyntheticEpisode& e) { e.instruction = ""; }, "/instruction",
        "has no instruction"},
+      // A damaged length field: named and skipped like any bad episode, not a bad_alloc.
+      {"corrupt_length", [](SyntheticEpisode& e) { e.corrupt_length_step = 2; }, "/joint_states",
+       "episode 1: corrupt sensor_msgs/JointState message (76 bytes): name of 1073741824 strings "
+       "cannot fit in the 56 bytes that remain"},
   };
   for (const auto& fault : faults) {
     params_.bag_paths.clear();

@@ -38,6 +38,7 @@ struct SyntheticEpisode {
   int backwards_stamp_step = -1;   // the JointState header stamp jumps 0.5 s back
   int short_image_step = -1;       // image data one byte short
   int unknown_encoding_step = -1;  // encoding "yuv422"
+  int corrupt_length_step = -1;    // the JointState's name count field says 2^30 (bytes unchanged)
 };
 
 // The deterministic content: tests compare ingest output against these.
