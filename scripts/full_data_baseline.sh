@@ -11,7 +11,10 @@
 #   CONTROL_EPISODES=10 THREADS=1 PARALLEL=3, the recipe LR BATCH MAX_STEPS EVAL_EVERY PATIENCE
 #   LR_DECAYS LR_DECAY_FACTOR LR_DECAY_LATEST_STEP AUGMENT GUIDE_FRACTION (defaults below = the
 #   recipe of record, docs/results.md), EVALUATE_BEFORE_DECAY=0 (1: also evaluate each seed's
-#   policy just before its first decay, the same run without the decay), FTNCFM_DATA=data.
+#   policy just before its first decay, the same run without the decay), STUDY=<range> (the
+#   output folder under data/full_data_baseline, so a lever's run does not reuse another's),
+#   EXTRA_TRAIN_ARGS (more ftncfm_train flags for a lever, e.g. "--film-condition ordered"),
+#   FTNCFM_DATA=data.
 set -eo pipefail
 root="$(pwd)"
 data="${FTNCFM_DATA:-$root/data}"
@@ -20,7 +23,7 @@ SEED_RANGE="${SEED_RANGE:-reporting}"
 # shellcheck source=seed_ranges.sh
 source "$root/scripts/seed_ranges.sh"
 seed_range "$SEED_RANGE"
-out="$data/full_data_baseline/$SEED_RANGE"
+out="$data/full_data_baseline/${STUDY:-$SEED_RANGE}"
 SEEDS="${SEEDS:-$RANGE_TRAIN_SEEDS}"
 SEED_BASE="$RANGE_EVAL_SEED_BASE"
 EPISODES="${EPISODES:-30}"
@@ -69,10 +72,13 @@ else
   "$bin/ftncfm_ingest/ftncfm_ingest" -o "$cache" "$data"/benchmark/*.bag
 fi
 
+# EXTRA_TRAIN_ARGS is split into flags on purpose.
+# shellcheck disable=SC2206
 train_args=(--data "$cache" --threads "$THREADS" --lr "$LR" --batch "$BATCH"
   --max-steps "$MAX_STEPS" --eval-every "$EVAL_EVERY" --patience "$PATIENCE"
   --lr-decays "$LR_DECAYS" --lr-decay-factor "$LR_DECAY_FACTOR"
   --lr-decay-latest-step "$LR_DECAY_LATEST_STEP"
+  ${EXTRA_TRAIN_ARGS:-}
   --augment-shift "$AUGMENT" --checkpoint-every 200 --log-every 100)
 
 # train NAME SEED [extra ftncfm_train args]: skipped when done, resumed from its state otherwise.

@@ -42,6 +42,7 @@ constexpr char kUsage[] = R"(usage: ftncfm_train --data CACHE --out CHECKPOINT [
   --augment-shift N       random image shifts of up to N pixels (default 0)
   --log-every N
   --image-encoder cnn_patches|cnn_keypoints|film_keypoints  --image-size N
+  --film-condition mean|ordered   (film_keypoints: what FiLM is conditioned on)
   --cnn-channels 16,32,32  --cnn-strides 2,2,1
   --no-coordinate-channels  --keypoints N  --d-model N  --heads N  --layers N
   --feedforward N  --dropout X  --max-tokens N  --action-hidden N
