@@ -5,8 +5,12 @@ set -eo pipefail
 export PYENV_VERSION=system
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 devel="${ROS_DEVEL_DIR:-$(pwd)/devel}"
+command=("$@")
+# setup.bash hands its own arguments to catkin's _setup_util.py: source it with none, or a
+# command's --help would be taken as setup's.
+set --
 if [ -f "$devel/setup.bash" ]; then
   # shellcheck disable=SC1091
   source "$devel/setup.bash"
 fi
-exec "$@"
+exec "${command[@]}"
