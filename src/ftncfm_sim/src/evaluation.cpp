@@ -19,9 +19,10 @@ namespace sim {
 using nlohmann::json;
 
 std::string EpisodeResult::toJsonLine() const {
-  return json{{"policy", policy},   {"task", task},   {"seed", seed},
-              {"success", success}, {"steps", steps}, {"wall_s", wall_s}}
-      .dump();
+  json j{{"policy", policy},   {"task", task},   {"seed", seed},
+         {"success", success}, {"steps", steps}, {"wall_s", wall_s}};
+  if (!policy_id.empty()) j["policy_id"] = policy_id;
+  return j.dump();
 }
 
 EpisodeResult EpisodeResult::fromJsonLine(const std::string& line) {
@@ -34,6 +35,7 @@ EpisodeResult EpisodeResult::fromJsonLine(const std::string& line) {
     r.success = j.at("success").get<bool>();
     r.steps = j.at("steps").get<int>();
     r.wall_s = j.at("wall_s").get<double>();
+    r.policy_id = j.value("policy_id", std::string());
     return r;
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("bad episode result line: ") + e.what());
@@ -69,6 +71,7 @@ EvaluationReport evaluate(const std::string& policy_name, const PolicyFactory& f
   const std::vector<std::string> tasks = options.tasks.empty() ? taskNames() : options.tasks;
   for (const auto& t : tasks) findTask(t);  // fail early on a typo
   std::map<std::pair<std::string, uint64_t>, EpisodeResult> done;
+  int unidentified = 0;
   if (!options.results_jsonl.empty()) {
     std::ifstream in(options.results_jsonl);
     std::string line;
@@ -83,7 +86,21 @@ EvaluationReport evaluate(const std::string& policy_name, const PolicyFactory& f
         throw std::invalid_argument(options.results_jsonl + ":" + std::to_string(number) + ": " +
                                     e.what());
       }
-      if (r.policy == policy_name) done[{r.task, r.seed}] = r;
+      if (r.policy != policy_name) continue;
+      if (!options.policy_id.empty() && !r.policy_id.empty() && r.policy_id != options.policy_id) {
+        throw std::invalid_argument(
+            options.results_jsonl + ":" + std::to_string(number) + ": an episode of '" +
+            policy_name + "' made by policy " + r.policy_id + ", this run's is " +
+            options.policy_id + ": evaluate it under another --name, or remove that label's " +
+            "lines to evaluate it anew");
+      }
+      if (!options.policy_id.empty() && r.policy_id.empty()) unidentified++;
+      done[{r.task, r.seed}] = r;
+    }
+    if (unidentified > 0) {
+      std::cerr << "evaluate: " << unidentified << " episodes of '" << policy_name << "' in "
+                << options.results_jsonl
+                << " carry no policy id (an older file): taken without checking\n";
     }
   }
   std::ofstream out;
@@ -139,6 +156,7 @@ EvaluationReport evaluate(const std::string& policy_name, const PolicyFactory& f
         }
         r = runEpisode(*env, *policy, on_step);
         r.policy = policy_name;
+        r.policy_id = options.policy_id;
         if (out.is_open()) {
           out << r.toJsonLine() << "\n";
           out.flush();

@@ -227,3 +227,37 @@ TEST(Evaluation, ResumesFromTheResultsFile) {
   EXPECT_EQ(lines, 3);
   EXPECT_NE(second.table().find("reach_red_cube"), std::string::npos);
 }
+
+// A retrained policy under the same name must not inherit the old episodes.
+TEST(Evaluation, ResumeRefusesEpisodesOfAnotherPolicyId) {
+  const std::string path = testing::TempDir() + "/eval_policy_id.jsonl";
+  std::remove(path.c_str());
+  EvaluationOptions options;
+  options.tasks = {"reach_red_cube"};
+  options.episodes_per_task = 1;
+  options.results_jsonl = path;
+  options.render = noRendering();
+  options.policy_id = "aaaa";
+  const PolicyFactory factory = [](const SimEnv& env, uint64_t) {
+    return std::make_unique<ExpertPolicy>(&env);
+  };
+  evaluate("seed1", factory, options);
+  {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(EpisodeResult::fromJsonLine(line).policy_id, "aaaa");
+  }
+  options.episodes_per_task = 2;
+  EXPECT_NO_THROW(evaluate("seed1", factory, options));  // same id: resumes
+  options.policy_id = "bbbb";
+  try {
+    evaluate("seed1", factory, options);
+    FAIL() << "episodes of another checkpoint were inherited";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("made by policy aaaa, this run's is bbbb"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_NO_THROW(evaluate("seed1_retrained", factory, options));  // another name is fine
+}

@@ -22,6 +22,7 @@ using StepCallback =
 
 struct EpisodeResult {
   std::string policy, task;
+  std::string policy_id;  // what made the episode (a checkpoint's checksum); "" = not recorded
   uint64_t seed = 0;
   bool success = false;
   int steps = 0;      // control steps taken (success ends the episode early)
@@ -42,6 +43,10 @@ struct EvaluationOptions {
   int episodes_per_task = 100;
   uint64_t seed_base = kEvaluationSeedBase;  // episode i uses seed_base + i
   std::string results_jsonl;  // "" = no resume file; else finished episodes are skipped
+  // Identity of the policy (a checkpoint's checksum), written with every episode. Resuming, an
+  // episode of the same name made by another id is an error (a retrained seed must not inherit
+  // the old episodes); one without an id (an older file) is taken, with a warning.
+  std::string policy_id;
   RenderOptions render;
   bool verbose = false;  // print one line per episode to stderr
   // "" = none; else one CSV row per step of every episode run now (not of resumed ones): the

@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftncfm_core/checksum.h"
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_models/torch_policy.h"
 #include "ftncfm_sim/control_policies.h"
@@ -35,6 +36,18 @@ namespace {
 
 bool startsWith(const std::string& text, const std::string& prefix) {
   return text.compare(0, prefix.size(), prefix) == 0;
+}
+
+// What made an episode, for the resume check: the checksum of the checkpoint (or of the data set
+// of a mean action trajectory), with the control, so a retrained seed never inherits episodes.
+std::string policyId(const std::string& policy, const std::string& control) {
+  std::string id = policy;
+  for (const std::string prefix : {"checkpoint:", "mean_action_trajectory:"}) {
+    if (startsWith(policy, prefix)) {
+      id = prefix + ftncfm::fileChecksum(policy.substr(prefix.size()));
+    }
+  }
+  return control.empty() ? id : id + "+" + control;
 }
 
 PolicyFactory baseFactory(const std::string& policy, int threads) {
@@ -186,6 +199,7 @@ int main(int argc, char** argv) {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& p : policies) {
       const std::string label = !name.empty() ? name : (control.empty() ? p : p + "+" + control);
+      options.policy_id = policyId(p, control);
       reports.push_back(evaluate(label, factoryFor(p, control, control_seed, threads), options));
       std::cout << reports.back().table() << std::endl;
       all.push_back(nlohmann::json::parse(reports.back().toJson()));
