@@ -24,7 +24,8 @@ add_library(ftncfm_core
   src/image_resize.cpp
   src/malloc_tuning.cpp
   src/toy_dataset.cpp
-  src/sampling_probabilities.cpp)
+  src/sampling_probabilities.cpp
+  src/text_numbers.cpp)
 target_include_directories(ftncfm_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

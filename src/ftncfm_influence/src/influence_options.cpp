@@ -1,37 +1,18 @@
 #include "ftncfm_influence/influence_options.h"
 
-#include <cmath>
 #include <functional>
 #include <map>
 #include <stdexcept>
+
+#include "ftncfm_core/text_numbers.h"
 
 namespace ftncfm::influence {
 namespace {
 
 using Setter = std::function<void(InfluenceJobParams&, const std::string&)>;
 
-double number(const std::string& text) {
-  size_t used = 0;
-  double value = NAN;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::logic_error&) {
-  }
-  if (used != text.size() || !std::isfinite(value)) throw std::invalid_argument("not a number");
-  return value;
-}
-
-long long integer(const std::string& text) {
-  size_t used = 0;
-  long long value = 0;
-  try {
-    value = std::stoll(text, &used);
-  } catch (const std::logic_error&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) throw std::invalid_argument("not an integer");
-  return value;
-}
+double number(const std::string& text) { return parseNumber(text); }
+long long integer(const std::string& text) { return parseInteger(text); }
 
 uint32_t count(const std::string& text) {
   const long long value = integer(text);
