@@ -46,7 +46,7 @@ bool isNcfmMethod(const std::string& method) {
   return method == "ftncfm" || method == "uniform_ncfm" || method == "random_weights";
 }
 
-void validate(const CoresetJobSpec& spec) {
+void validate(const CoresetJobSpec& spec, bool weights_file_pending) {
   const auto& methods = coresetMethods();
   if (std::find(methods.begin(), methods.end(), spec.method) == methods.end()) {
     throw std::invalid_argument("unknown method '" + spec.method +
@@ -75,8 +75,8 @@ void validate(const CoresetJobSpec& spec) {
     if (spec.weights_path.empty()) {
       throw std::invalid_argument("method " + spec.method + " needs a weights file (--weights)");
     }
-    requireFile("weights file", spec.weights_path);
-  } else if (!spec.weights_path.empty()) {
+    if (!weights_file_pending) requireFile("weights file", spec.weights_path);
+  } else if (!spec.weights_path.empty() && !weights_file_pending) {
     requireFile("weights file", spec.weights_path);
   }
 }

@@ -2,7 +2,6 @@
 
 #include <ftncfm_msgs/DistillProgress.h>
 
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <stdexcept>
@@ -52,21 +51,10 @@ CoresetJobSpec distillJobSpec(const ftncfm_msgs::DistillGoal& goal,
   if (goal.use_weights_topic && !goal.weights_path.empty()) {
     throw std::invalid_argument("goal names a weights file and use_weights_topic; give one");
   }
-  if (goal.use_weights_topic) {
-    // The copy does not exist yet: validate against a stand-in, the real path after the copy.
-    spec.weights_path.clear();
-    CoresetJobSpec check = spec;
-    check.method = isNcfmMethod(spec.method) ? "uniform_ncfm" : "random";
-    if (std::find(coresetMethods().begin(), coresetMethods().end(), spec.method) ==
-        coresetMethods().end()) {
-      validate(spec);  // the unknown-method message
-    }
-    validate(check);
-    spec.weights_path = (std::filesystem::path(goal.output_dir) / kTopicWeightsFile).string();
-  } else {
-    spec.weights_path = goal.weights_path;
-    validate(spec);
-  }
+  spec.weights_path = goal.use_weights_topic
+                          ? (std::filesystem::path(goal.output_dir) / kTopicWeightsFile).string()
+                          : goal.weights_path;
+  validate(spec, goal.use_weights_topic);  // the topic's copy is written once the goal runs
   return spec;
 }
 

@@ -17,6 +17,24 @@ class TrainingTest : public ::testing::Test {
  protected:
   std::string path(const std::string& name) const { return directory_.file(name); }
 
+  // Runs `config` with training states every `every` steps, cancelled at step `at`; returns the
+  // state it left behind.
+  std::string interruptedAt(const Dataset& data, const TrainingConfig& config, int64_t at,
+                            int64_t every) const {
+    auto first = config;
+    first.checkpoint_path = path("state.ckpt");
+    first.checkpoint_every = every;
+    CancelToken cancel;
+    EXPECT_THROW(train(
+                     data, first,
+                     [&](const TrainingProgress& p) {
+                       if (p.step == at) cancel.cancel();
+                     },
+                     &cancel),
+                 Cancelled);
+    return first.checkpoint_path;
+  }
+
   static TrainingConfig tinyConfig() {
     TrainingConfig config;
     config.model = test::tinyModelConfig();
@@ -97,22 +115,12 @@ TEST_F(TrainingTest, ResumeFromCheckpointIsBitwiseExact) {
   config.model.dropout = 0.1;       // draws from torch's generator
   const auto uninterrupted = train(data, config);
 
-  auto first = config;
-  first.checkpoint_path = path("state.ckpt");
-  first.checkpoint_every = 5;
-  CancelToken cancel;
-  EXPECT_THROW(train(
-                   data, first,
-                   [&](const TrainingProgress& p) {
-                     if (p.step == 5) cancel.cancel();
-                   },
-                   &cancel),
-               Cancelled);
+  const std::string state = interruptedAt(data, config, 5, 5);
   // Disturb the global RNG in between, as other work in the process would.
   (void)PolicyModel::forData(config.model, data, data.train_indices, 1234);
 
   auto second = config;
-  second.resume_from = path("state.ckpt");
+  second.resume_from = state;
   const auto resumed = train(data, second);
   EXPECT_EQ(resumed.steps, 12);
   EXPECT_EQ(resumed.model.flatParameters(), uninterrupted.model.flatParameters());
@@ -212,19 +220,8 @@ TEST_F(TrainingTest, LatestDecayStepAndResumeAcrossTheDecay) {
   EXPECT_EQ(uninterrupted.lr_decay_steps, (std::vector<int64_t>{7}));
   EXPECT_EQ(uninterrupted.stop_reason, "step_cap");
 
-  auto first = config;
-  first.checkpoint_path = path("state.ckpt");
-  first.checkpoint_every = 10;
-  CancelToken cancel;
-  EXPECT_THROW(train(
-                   data, first,
-                   [&](const TrainingProgress& p) {
-                     if (p.step == 10) cancel.cancel();
-                   },
-                   &cancel),
-               Cancelled);
   auto second = config;
-  second.resume_from = path("state.ckpt");
+  second.resume_from = interruptedAt(data, config, 10, 10);
   const auto resumed = train(data, second);
   EXPECT_EQ(resumed.lr_decay_steps, uninterrupted.lr_decay_steps);
   EXPECT_EQ(resumed.model.flatParameters(), uninterrupted.model.flatParameters());

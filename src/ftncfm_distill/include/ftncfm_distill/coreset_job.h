@@ -36,8 +36,10 @@ const std::vector<std::string>& coresetMethods();
 bool isNcfmMethod(const std::string& method);
 
 // Every check that needs no heavy work (method, ratio, sizes, files present, weights present when
-// the method needs them); throws std::invalid_argument with the reason.
-void validate(const CoresetJobSpec& spec);
+// the method needs them); throws std::invalid_argument with the reason. weights_file_pending: the
+// weights file is named but written later (distill_node's copy of the records topic), so only
+// its existence is not checked.
+void validate(const CoresetJobSpec& spec, bool weights_file_pending = false);
 
 struct CoresetJobResult {
   std::string bag_path;

@@ -38,8 +38,8 @@ struct DistillNodeParams {
 constexpr const char* kTopicWeightsFile = "weights_from_topic.json";
 
 // What a goal asks for on top of the node's defaults (no ROS I/O). Throws std::invalid_argument
-// with the reason for a goal that cannot run (validate(spec) included), except that the weights
-// file of use_weights_topic is checked only once the copy is written.
+// with the reason for a goal that cannot run (validate(spec) included; the weights file of
+// use_weights_topic is checked once the copy is written).
 CoresetJobSpec distillJobSpec(const ftncfm_msgs::DistillGoal& goal, const CoresetJobSpec& defaults);
 
 class DistillNode {
