@@ -25,7 +25,9 @@ add_library(ftncfm_core
   src/malloc_tuning.cpp
   src/toy_dataset.cpp
   src/sampling_probabilities.cpp
-  src/text_numbers.cpp)
+  src/text_numbers.cpp
+  src/shard_scheduler.cpp
+  src/blob_cache.cpp)
 target_include_directories(ftncfm_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -38,7 +40,8 @@ install(TARGETS ftncfm_core
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(test_name test_sample test_dataset_cache test_checksum test_image_resize)
+  foreach(test_name test_sample test_dataset_cache test_checksum test_image_resize
+      test_shard_scheduler)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_include_directories(${test_name} PRIVATE test_support/include)
     target_link_libraries(${test_name} ftncfm_core gtest_main)

@@ -54,6 +54,7 @@ add_library(ftncfm_coreset
   src/real_data.cpp
   src/selection.cpp
   src/coreset_export.cpp
+  src/task_distillation.cpp
   src/coreset_job.cpp
   src/coreset_options.cpp)
 target_include_directories(ftncfm_coreset PUBLIC include)
@@ -62,11 +63,14 @@ target_link_libraries(ftncfm_coreset PUBLIC ftncfm_distill ${catkin_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(ftncfm_coreset ${catkin_EXPORTED_TARGETS})
 
-add_library(ftncfm_distill_ros src/distill_node.cpp)
+add_library(ftncfm_distill_ros src/distill_node.cpp src/distill_task_coordinator.cpp
+  src/distill_worker.cpp)
 target_link_libraries(ftncfm_distill_ros PUBLIC ftncfm_coreset ${catkin_LIBRARIES})
 add_dependencies(ftncfm_distill_ros ${catkin_EXPORTED_TARGETS})
 add_executable(distill_node src/nodes/distill_node_main.cpp)
 target_link_libraries(distill_node ftncfm_distill_ros)
+add_executable(distill_worker src/nodes/distill_worker_main.cpp)
+target_link_libraries(distill_worker ftncfm_distill_ros)
 
 add_executable(ftncfm_distill_cli src/tools/distill_main.cpp)
 set_target_properties(ftncfm_distill_cli PROPERTIES OUTPUT_NAME ftncfm_distill)
@@ -84,7 +88,7 @@ install(TARGETS ftncfm_distill ftncfm_coreset ftncfm_distill_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS distill_bench distill_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS distill_bench distill_node distill_worker RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS ftncfm_distill_cli RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(PROGRAMS src/tools/ncfm_reference.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -116,6 +120,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_guide_features ftncfm_coreset gtest_main)
   catkin_add_gtest(test_coreset_export test/test_coreset_export.cpp)
   target_link_libraries(test_coreset_export ftncfm_coreset nlohmann_json::nlohmann_json gtest_main)
+  catkin_add_gtest(test_task_distillation test/test_task_distillation.cpp)
+  target_link_libraries(test_task_distillation ftncfm_coreset nlohmann_json::nlohmann_json
+                        gtest_main)
   catkin_add_gtest(test_distill_cli test/test_distill_cli.cpp)
   target_link_libraries(test_distill_cli ftncfm_coreset nlohmann_json::nlohmann_json gtest_main)
   target_compile_definitions(test_distill_cli PRIVATE
@@ -126,4 +133,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_distill_node test/distill_node.test test/test_distill_node.cpp)
   target_link_libraries(test_distill_node ftncfm_distill_ros nlohmann_json::nlohmann_json)
   add_dependencies(test_distill_node distill_node)
+  add_rostest_gtest(test_distill_workers test/distill_workers.test test/test_distill_workers.cpp)
+  target_link_libraries(test_distill_workers ftncfm_distill_ros nlohmann_json::nlohmann_json)
+  add_dependencies(test_distill_workers distill_node distill_worker)
+  add_rostest(test/distill_worker_faults.test DEPENDENCIES test_distill_workers)
 endif()

@@ -29,9 +29,7 @@ include(lissa/CMakeLists.txt)
 add_library(ftncfm_influence
   src/policy_problem.cpp
   src/influence_engine.cpp
-  src/influence_scheduler.cpp
   src/influence_results.cpp
-  src/influence_blob.cpp
   src/influence_job.cpp
   src/influence_options.cpp)
 target_include_directories(ftncfm_influence PUBLIC

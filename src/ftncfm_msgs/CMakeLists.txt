@@ -8,7 +8,8 @@ add_message_files(FILES
   Progress.msg PipelineStatus.msg TrainingProgress.msg DistillProgress.msg
   WorkerHeartbeat.msg ShardResult.msg InfluenceSummary.msg)
 add_service_files(FILES RenderCounterexample.srv ListTasks.srv
-  RequestShard.srv SubmitShard.srv FetchBlob.srv GetFeatureChunk.srv)
+  RequestShard.srv SubmitShard.srv FetchBlob.srv GetFeatureChunk.srv
+  RequestDistillTask.srv SubmitDistillTask.srv)
 add_action_files(FILES ScoreInfluence.action Distill.action RecordDemos.action
   TrainPolicy.action ComputeFeatures.action)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs actionlib_msgs)

@@ -14,7 +14,8 @@ catkin_package(
   LIBRARIES ftncfm_ros
   CATKIN_DEPENDS ftncfm_core ftncfm_msgs roscpp actionlib sensor_msgs)
 
-add_library(ftncfm_ros src/conversions.cpp src/status_publisher.cpp src/parameter.cpp)
+add_library(ftncfm_ros src/conversions.cpp src/status_publisher.cpp src/parameter.cpp
+  src/blob_transfer.cpp src/shard_worker.cpp)
 target_include_directories(ftncfm_ros PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})

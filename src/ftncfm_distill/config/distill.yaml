@@ -10,6 +10,9 @@ seed: 42                 # every random choice (a goal's seed is used unless use
 guide_path: ""           # guide checkpoint (the frozen feature network) when a goal names none
 weight_field: base_score # base_score (stage 1) | refined_weight (stage 2)
 gamma: 0.05              # uniform floor of the weights-to-probabilities mapping, [0, 1]
+independent_tasks: false # true: each task distilled on its own (own psi, seed, plateau rule);
+                         # needed by distill_workers, and the result is then the same wherever
+                         # each task ran
 
 # --- compute -----------------------------------------------------------------------------------
 threads: 1               # torch threads
@@ -44,3 +47,11 @@ checkpoint_every: 100    # iterations between NCFM checkpoints (also at the end 
 
 # --- node only -----------------------------------------------------------------------------------
 weights_topic_timeout: 10.0  # s a use_weights_topic goal waits for the first InfluenceRecordArray
+# Distill workers (docs/distill.md, "Distill workers"): with distill_workers true the tasks of a
+# goal go to distill_worker nodes (launch/distill_workers.launch, on this or other machines)
+# instead of running in this node; needs independent_tasks: true.
+distill_workers: false
+heartbeat_timeout: 10.0      # s without a worker's heartbeat before its task is reassigned
+no_worker_timeout: 60.0      # s without any live worker while tasks are open: the goal aborts
+retry_after: 0.5             # s a worker waits when no task is free
+max_blob_piece_bytes: 8388608  # upper bound of one FetchBlob answer (8 MiB)

@@ -12,11 +12,19 @@
   <arg name="influence_records" default="/influence_coordinator/records"
        doc="InfluenceRecordArray topic of use_weights_topic goals" />
   <arg name="distill_progress" default="/distill_node/distill_progress" />
+  <arg name="workers" default="0"
+       doc="distill_worker nodes to start beside the node (0: tasks run in the node itself)" />
   <node pkg="ftncfm_distill" type="distill_node" name="distill_node" output="screen" required="true">
     <rosparam command="load" file="$(arg config)" />
     <param name="threads" value="$(arg threads)" />
     <param name="guide_path" value="$(arg guide)" />
     <remap from="~influence_records" to="$(arg influence_records)" />
     <remap from="~distill_progress" to="$(arg distill_progress)" />
+    <param if="$(eval workers > 0)" name="distill_workers" value="true" />
+    <param if="$(eval workers > 0)" name="independent_tasks" value="true" />
   </node>
+  <include if="$(eval workers > 0)" file="$(find ftncfm_distill)/launch/distill_workers.launch">
+    <arg name="count" value="$(arg workers)" />
+    <arg name="threads" value="$(arg threads)" />
+  </include>
 </launch>

@@ -49,11 +49,13 @@ bool isNcfmMethod(const std::string& method) {
 void validate(const CoresetJobSpec& spec, bool weights_file_pending) {
   const auto& methods = coresetMethods();
   if (std::find(methods.begin(), methods.end(), spec.method) == methods.end()) {
-    throw std::invalid_argument("unknown method '" + spec.method +
-                                "' (expected ftncfm, random, topk, uniform_ncfm or random_weights)");
+    throw std::invalid_argument(
+        "unknown method '" + spec.method +
+        "' (expected ftncfm, random, topk, uniform_ncfm or random_weights)");
   }
   if (!(spec.params.ratio > 0.0 && spec.params.ratio <= 1.0)) {
-    throw std::invalid_argument("ratio must lie in (0, 1], got " + std::to_string(spec.params.ratio));
+    throw std::invalid_argument("ratio must lie in (0, 1], got " +
+                                std::to_string(spec.params.ratio));
   }
   if (spec.threads <= 0) throw std::invalid_argument("threads must be positive");
   if (!(spec.gamma >= 0.0 && spec.gamma <= 1.0)) {
@@ -81,6 +83,26 @@ void validate(const CoresetJobSpec& spec, bool weights_file_pending) {
   }
 }
 
+std::vector<TaskAssignment> taskAssignments(const RealTaskSet& real,
+                                            const std::vector<int64_t>& budgets,
+                                            const DistillParams& params) {
+  if (budgets.size() != real.tasks.size()) {
+    throw std::invalid_argument("taskAssignments: budgets and tasks differ in number");
+  }
+  std::vector<TaskAssignment> assignments;
+  for (size_t k = 0; k < real.tasks.size(); ++k) {
+    TaskAssignment a;
+    a.task_index = static_cast<uint32_t>(k);
+    a.task = real.tasks[k].task;
+    a.budget = budgets[k];
+    const at::Tensor p = real.tasks[k].probabilities.to(at::kCPU, at::kDouble).contiguous();
+    a.probabilities.assign(p.data_ptr<double>(), p.data_ptr<double>() + p.numel());
+    a.params = taskParams(params, a.task_index);
+    assignments.push_back(std::move(a));
+  }
+  return assignments;
+}
+
 CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallbacks& callbacks) {
   validate(spec);
   const auto stage = [&](const char* name) {
@@ -106,7 +128,8 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
   }
   std::unique_ptr<SampleWeights> weights;
   if (!spec.weights_path.empty()) {
-    weights = std::make_unique<SampleWeights>(readSampleWeights(spec.weights_path, spec.weight_field));
+    weights =
+        std::make_unique<SampleWeights>(readSampleWeights(spec.weights_path, spec.weight_field));
   }
   std::unique_ptr<models::PolicyModel> model;
   if (!spec.guide_path.empty()) {
@@ -118,7 +141,8 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
     options.image_width = model->config().image_width;
     options.image_height = model->config().image_height;
   } else {
-    if (data.samples.empty()) throw std::runtime_error("data set " + spec.dataset_path + " is empty");
+    if (data.samples.empty())
+      throw std::runtime_error("data set " + spec.dataset_path + " is empty");
     options.image_width = data.samples.front().obs.image.width;
     options.image_height = data.samples.front().obs.image.height;
   }
@@ -161,40 +185,95 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
                                " state dimensions, data set '" + spec.dataset_path + "' has " +
                                std::to_string(data.state_names.size()));
     }
-    std::vector<std::string> instructions;
-    for (const auto& task : real.tasks) instructions.push_back(task.instruction);
-    GuideFeatures network(std::move(*model), instructions, spec.params.device);
-    model.reset();
-    stage("features");
-    computeRealFeatures(real, network, spec.params.feature_chunk);
-    stage("distill");
-    DistillCallbacks distill_callbacks;
-    if (callbacks.iteration) {
-      distill_callbacks.progress = [&](const DistillProgress& p) {
-        CoresetIteration it;
-        it.iteration = p.iteration;
-        it.max_iterations = p.max_iterations;
-        it.loss = p.loss;
-        it.frequency_norm_mean = p.frequency_norm_mean;
-        it.frequency_norm_std = p.frequency_norm_std;
-        it.synthetic_lr = p.synthetic_lr;
-        it.psi_lr = p.psi_lr;
-        it.eta_seconds = p.eta_seconds;
-        callbacks.iteration(it);
-      };
+    std::vector<DistilledTask> distilled_tasks;
+    std::unique_ptr<GuideFeatures> network;
+    // The frozen feature network and the real features, where the tasks run in this process.
+    const auto prepareNetwork = [&] {
+      std::vector<std::string> instructions;
+      for (const auto& task : real.tasks) instructions.push_back(task.instruction);
+      network =
+          std::make_unique<GuideFeatures>(std::move(*model), instructions, spec.params.device);
+      model.reset();
+      stage("features");
+      computeRealFeatures(real, *network, spec.params.feature_chunk);
+    };
+    if (spec.params.independent_tasks) {
+      const std::vector<TaskAssignment> assignments = taskAssignments(real, budgets, spec.params);
+      std::vector<TaskCoreset> done;
+      if (callbacks.distribute_tasks) {
+        model.reset();
+        stage("distill");
+        done = callbacks.distribute_tasks(assignments);
+        if (done.size() != assignments.size()) {
+          throw std::runtime_error("distributed distillation returned " +
+                                   std::to_string(done.size()) + " tasks for " +
+                                   std::to_string(assignments.size()));
+        }
+      } else {
+        prepareNetwork();
+        stage("distill");
+        int64_t offset = 0;
+        const int64_t total = spec.params.max_iterations * static_cast<int64_t>(assignments.size());
+        for (const TaskAssignment& assignment : assignments) {
+          TaskCallbacks task_callbacks;
+          task_callbacks.cancelled = callbacks.cancelled;
+          if (callbacks.iteration) {
+            task_callbacks.iteration = [&](int64_t iterations, int64_t, double loss) {
+              CoresetIteration it;
+              it.iteration = offset + iterations;
+              it.max_iterations = total;
+              it.loss = loss;
+              callbacks.iteration(it);
+            };
+          }
+          done.push_back(distillTask(*network, real, assignment, task_callbacks));
+          // A task that stopped early by its plateau rule gives its remaining iterations up.
+          offset += assignment.params.max_iterations;
+        }
+      }
+      bool all_plateaued = true;
+      double loss_sum = 0.0;
+      for (size_t k = 0; k < done.size(); ++k) {
+        distilled_tasks.push_back(toDistilledTask(done[k], real.tasks[k]));
+        all_plateaued = all_plateaued && done[k].status == toString(DistillStatus::kPlateau);
+        manifest.iterations += done[k].iterations;
+        loss_sum += done[k].final_loss;
+      }
+      manifest.status =
+          toString(all_plateaued ? DistillStatus::kPlateau : DistillStatus::kIterationCap);
+      manifest.final_loss = done.empty() ? 0.0 : loss_sum / static_cast<double>(done.size());
+    } else {
+      prepareNetwork();
+      stage("distill");
+      DistillCallbacks distill_callbacks;
+      if (callbacks.iteration) {
+        distill_callbacks.progress = [&](const DistillProgress& p) {
+          CoresetIteration it;
+          it.iteration = p.iteration;
+          it.max_iterations = p.max_iterations;
+          it.loss = p.loss;
+          it.frequency_norm_mean = p.frequency_norm_mean;
+          it.frequency_norm_std = p.frequency_norm_std;
+          it.synthetic_lr = p.synthetic_lr;
+          it.psi_lr = p.psi_lr;
+          it.eta_seconds = p.eta_seconds;
+          callbacks.iteration(it);
+        };
+      }
+      distill_callbacks.cancelled = callbacks.cancelled;
+      DistillResult distilled = distill(*network, real.tasks, spec.params, distill_callbacks);
+      if (distilled.status == DistillStatus::kCancelled) {
+        throw std::runtime_error("distillation cancelled after " +
+                                 std::to_string(distilled.iterations) +
+                                 " iterations; no coreset written");
+      }
+      distilled_tasks = std::move(distilled.tasks);
+      manifest.status = toString(distilled.status);
+      manifest.iterations = distilled.iterations;
+      manifest.final_loss = distilled.final_loss;
     }
-    distill_callbacks.cancelled = callbacks.cancelled;
-    const DistillResult distilled = distill(network, real.tasks, spec.params, distill_callbacks);
-    if (distilled.status == DistillStatus::kCancelled) {
-      throw std::runtime_error("distillation cancelled after " +
-                               std::to_string(distilled.iterations) +
-                               " iterations; no coreset written");
-    }
-    coreset = coresetFromDistilled(distilled.tasks, real, kBagBasename);
+    coreset = coresetFromDistilled(distilled_tasks, real, kBagBasename);
     manifest.params_json = paramsJson(spec.params);
-    manifest.status = toString(distilled.status);
-    manifest.iterations = distilled.iterations;
-    manifest.final_loss = distilled.final_loss;
   } else {
     std::vector<std::vector<int64_t>> rows;
     if (spec.method == "random") {

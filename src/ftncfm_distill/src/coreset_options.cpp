@@ -14,6 +14,11 @@ using Setter = std::function<void(CoresetJobSpec&, const std::string&)>;
 
 double number(const std::string& text) { return parseNumber(text); }
 long long integer(const std::string& text) { return parseInteger(text); }
+bool boolean(const std::string& text) {
+  if (text == "true" || text == "1") return true;
+  if (text == "false" || text == "0") return false;
+  throw std::invalid_argument("expected true or false, got '" + text + "'");
+}
 
 const std::map<std::string, Setter>& setters() {
   static const std::map<std::string, Setter> table = {
@@ -25,6 +30,8 @@ const std::map<std::string, Setter>& setters() {
          if (seed < 0) throw std::invalid_argument("negative");
          s.params.seed = static_cast<uint64_t>(seed);
        }},
+      {"independent_tasks",
+       [](auto& s, const auto& v) { s.params.independent_tasks = boolean(v); }},
       {"gamma", [](auto& s, const auto& v) { s.gamma = number(v); }},
       {"weight_field", [](auto& s, const auto& v) { s.weight_field = v; }},
       {"threads", [](auto& s, const auto& v) { s.threads = static_cast<int>(integer(v)); }},
@@ -43,8 +50,7 @@ const std::map<std::string, Setter>& setters() {
       {"beta", [](auto& s, const auto& v) { s.params.loss.beta = number(v); }},
       {"psi_norm", [](auto& s, const auto& v) { s.params.psi.norm = parsePsiNorm(v); }},
       {"frequencies", [](auto& s, const auto& v) { s.params.psi.frequencies = integer(v); }},
-      {"frequency_scale",
-       [](auto& s, const auto& v) { s.params.psi.frequency_scale = number(v); }},
+      {"frequency_scale", [](auto& s, const auto& v) { s.params.psi.frequency_scale = number(v); }},
       {"synthetic_lr", [](auto& s, const auto& v) { s.params.synthetic_lr = number(v); }},
       {"synthetic_schedule",
        [](auto& s, const auto& v) { s.params.synthetic_schedule.kind = parseLrSchedule(v); }},
@@ -75,8 +81,8 @@ void setCoresetOption(CoresetJobSpec& spec, const std::string& name, const std::
   try {
     setter->second(spec, value);
   } catch (const std::logic_error& error) {  // std::stod & co., parse*(): invalid_argument
-    throw std::invalid_argument("option " + name + ": bad value '" + value + "' (" +
-                                error.what() + ")");
+    throw std::invalid_argument("option " + name + ": bad value '" + value + "' (" + error.what() +
+                                ")");
   }
 }
 

@@ -25,6 +25,12 @@ DistillNodeParams DistillNodeParams::loadFromROS(const ros::NodeHandle& nh) {
   p.defaults.guide_path = ftncfm_ros::getParam<std::string>(nh, "guide_path", "");
   p.weights_topic_timeout =
       ftncfm_ros::getPositiveParam(nh, "weights_topic_timeout", p.weights_topic_timeout);
+  p.distill_workers = ftncfm_ros::getParam(nh, "distill_workers", p.distill_workers);
+  p.coordinator = DistillTaskCoordinatorParams::loadFromROS(nh);
+  if (p.distill_workers && !p.defaults.params.independent_tasks) {
+    throw std::invalid_argument("parameter " + nh.resolveName("distill_workers") +
+                                " needs independent_tasks: true (each task with its own psi)");
+  }
   // Reject bad defaults at start-up, not at the first goal (paths are the goal's).
   CoresetJobSpec check = p.defaults;
   check.params.checkpoint_path.clear();
@@ -45,9 +51,10 @@ CoresetJobSpec distillJobSpec(const ftncfm_msgs::DistillGoal& goal,
   if (!goal.use_node_seed) spec.params.seed = goal.seed;
   if (goal.output_dir.empty()) throw std::invalid_argument("goal output_dir is empty");
   spec.out_dir = goal.output_dir;
-  spec.params.checkpoint_path = goal.checkpoint_path.empty()
-                                    ? (std::filesystem::path(goal.output_dir) / "distill.ckpt").string()
-                                    : goal.checkpoint_path;
+  spec.params.checkpoint_path =
+      goal.checkpoint_path.empty()
+          ? (std::filesystem::path(goal.output_dir) / "distill.ckpt").string()
+          : goal.checkpoint_path;
   if (goal.use_weights_topic && !goal.weights_path.empty()) {
     throw std::invalid_argument("goal names a weights file and use_weights_topic; give one");
   }
@@ -62,9 +69,16 @@ DistillNode::DistillNode(ros::NodeHandle& private_nh, DistillNodeParams params)
     : params_(std::move(params)),
       progress_pub_(private_nh.advertise<ftncfm_msgs::DistillProgress>("distill_progress", 100)),
       records_sub_(private_nh.subscribe("influence_records", 1, &DistillNode::onRecords, this)),
-      server_(private_nh, "distill", [this](const auto& goal, const auto& progress,
-                                            const auto& cancel) { return run(goal, progress, cancel); }) {
-  server_.status().idle("waiting for a Distill goal");
+      server_(private_nh, "distill",
+              [this](const auto& goal, const auto& progress, const auto& cancel) {
+                return run(goal, progress, cancel);
+              }) {
+  if (params_.distill_workers) {
+    coordinator_ = std::make_unique<DistillTaskCoordinator>(private_nh, params_.coordinator);
+  }
+  server_.status().idle(params_.distill_workers
+                            ? "waiting for a Distill goal (tasks go to distill workers)"
+                            : "waiting for a Distill goal");
 }
 
 void DistillNode::onRecords(const ftncfm_msgs::InfluenceRecordArray::ConstPtr& records) {
@@ -74,8 +88,7 @@ void DistillNode::onRecords(const ftncfm_msgs::InfluenceRecordArray::ConstPtr& r
   }
   records_arrived_.notify_all();
   ROS_INFO_STREAM("distill_node: " << records->records.size() << " influence records of data set "
-                                   << records->dataset_id << " from "
-                                   << records_sub_.getTopic());
+                                   << records->dataset_id << " from " << records_sub_.getTopic());
 }
 
 void DistillNode::writeTopicWeights(const std::string& path, const CancelToken& cancel) {
@@ -121,7 +134,10 @@ ftncfm_msgs::DistillResult DistillNode::run(const ftncfm_msgs::DistillGoal& goal
     ROS_INFO_STREAM("distill_node[" << run_name << "]: " << name);
     Progress p;
     p.stage = name;
-    if (name == "distill") p.total = static_cast<uint64_t>(spec.params.max_iterations);
+    // Independent tasks: the total (the cap times the tasks) comes with the first iteration.
+    if (name == "distill" && !spec.params.independent_tasks) {
+      p.total = static_cast<uint64_t>(spec.params.max_iterations);
+    }
     progress(p);
   };
   callbacks.iteration = [&](const CoresetIteration& it) {
@@ -146,6 +162,20 @@ ftncfm_msgs::DistillResult DistillNode::run(const ftncfm_msgs::DistillGoal& goal
     progress(p);
   };
   callbacks.cancelled = [&cancel] { return cancel.cancelled(); };
+  if (coordinator_) {
+    callbacks.distribute_tasks = [&](const std::vector<TaskAssignment>& assignments) {
+      return coordinator_->distribute(
+          assignments, spec.dataset_path, spec.guide_path,
+          [&](uint64_t done, uint64_t total) {
+            Progress p;
+            p.stage = "distill";
+            p.done = done;
+            p.total = total;
+            progress(p);
+          },
+          cancel);
+    };
+  }
   CoresetJobResult job;
   try {
     job = runCoresetJob(spec, callbacks);

@@ -61,6 +61,7 @@ nlohmann::json toJson(const DistillParams& p) {
   return {
       {"ratio", p.ratio},
       {"seed", p.seed},
+      {"independent_tasks", p.independent_tasks},
       {"max_iterations", p.max_iterations},
       {"plateau_window", p.plateau_window},
       {"plateau_patience", p.plateau_patience},
@@ -138,6 +139,63 @@ void validate(const DistillParams& p) {
 }
 
 std::string paramsJson(const DistillParams& params) { return toJson(params).dump(); }
+
+namespace {
+
+ScheduleParams scheduleFromJson(const nlohmann::json& json) {
+  ScheduleParams s;
+  s.kind = parseLrSchedule(json.at("kind").get<std::string>());
+  s.min_lr_fraction = json.at("min_lr_fraction").get<double>();
+  s.step_size = json.at("step_size").get<int64_t>();
+  s.gamma = json.at("gamma").get<double>();
+  return s;
+}
+
+}  // namespace
+
+DistillParams paramsFromJson(const std::string& text) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    DistillParams p;
+    p.ratio = j.at("ratio").get<double>();
+    p.seed = j.at("seed").get<uint64_t>();
+    p.independent_tasks = j.at("independent_tasks").get<bool>();
+    p.max_iterations = j.at("max_iterations").get<int64_t>();
+    p.plateau_window = j.at("plateau_window").get<int64_t>();
+    p.plateau_patience = j.at("plateau_patience").get<int64_t>();
+    p.plateau_min_improvement = j.at("plateau_min_improvement").get<double>();
+    p.synthetic_batch = j.at("synthetic_batch").get<int64_t>();
+    p.real_side = parseRealSide(j.at("real_side").get<std::string>());
+    p.real_batch = j.at("real_batch").get<int64_t>();
+    p.init = parseSyntheticInit(j.at("init").get<std::string>());
+    p.init_noise_std = j.at("init_noise_std").get<double>();
+    const nlohmann::json& loss = j.at("loss");
+    p.loss.alpha = loss.at("alpha").get<double>();
+    p.loss.beta = loss.at("beta").get<double>();
+    p.loss.phase_clamp = loss.at("phase_clamp").get<double>();
+    const nlohmann::json& psi = j.at("psi");
+    p.psi.norm = parsePsiNorm(psi.at("norm").get<std::string>());
+    p.psi.frequencies = psi.at("frequencies").get<int64_t>();
+    p.psi.frequency_scale = psi.at("frequency_scale").get<double>();
+    p.synthetic_lr = j.at("synthetic_lr").get<double>();
+    p.synthetic_beta1 = j.at("synthetic_beta1").get<double>();
+    p.synthetic_beta2 = j.at("synthetic_beta2").get<double>();
+    p.synthetic_weight_decay = j.at("synthetic_weight_decay").get<double>();
+    p.synthetic_schedule = scheduleFromJson(j.at("synthetic_schedule"));
+    p.psi_lr = j.at("psi_lr").get<double>();
+    p.psi_momentum = j.at("psi_momentum").get<double>();
+    p.psi_weight_decay = j.at("psi_weight_decay").get<double>();
+    p.psi_schedule = scheduleFromJson(j.at("psi_schedule"));
+    p.feature_chunk = j.at("feature_chunk").get<int64_t>();
+    p.checkpoint_path = j.at("checkpoint_path").get<std::string>();
+    p.checkpoint_every = j.at("checkpoint_every").get<int64_t>();
+    p.resume = j.at("resume").get<bool>();
+    p.device = j.at("device").get<std::string>();
+    return p;
+  } catch (const nlohmann::json::exception& error) {
+    throw std::invalid_argument(std::string("distill parameters JSON: ") + error.what());
+  }
+}
 
 std::string trajectoryJson(const DistillParams& params) {
   nlohmann::json json = toJson(params);

@@ -392,8 +392,8 @@ struct Distiller::Impl {
   }
 };
 
-Distiller::Distiller(FeatureNetwork& network, std::vector<RealTaskData> tasks,
-                     DistillParams params) {
+Distiller::Distiller(FeatureNetwork& network, std::vector<RealTaskData> tasks, DistillParams params,
+                     std::vector<int64_t> budgets) {
   validate(params);
   if (tasks.empty()) throw std::invalid_argument("distill: no tasks");
   if (network.featureDim() <= 0) throw std::invalid_argument("distill: featureDim must be > 0");
@@ -405,7 +405,22 @@ Distiller::Distiller(FeatureNetwork& network, std::vector<RealTaskData> tasks,
   Impl& s = *impl_;
   std::vector<int64_t> counts;
   for (const RealTaskData& task : s.real) counts.push_back(task.size());
-  s.budgets = taskBudgets(counts, s.params.ratio);
+  if (budgets.empty()) {
+    s.budgets = taskBudgets(counts, s.params.ratio);
+  } else {
+    if (budgets.size() != counts.size()) {
+      throw std::invalid_argument("distill: " + std::to_string(budgets.size()) + " budgets for " +
+                                  std::to_string(counts.size()) + " tasks");
+    }
+    for (size_t k = 0; k < budgets.size(); ++k) {
+      if (budgets[k] < 1 || budgets[k] > counts[k]) {
+        throw std::invalid_argument("distill: budget " + std::to_string(budgets[k]) + " of task '" +
+                                    s.real[k].task + "' is outside [1, " +
+                                    std::to_string(counts[k]) + "]");
+      }
+    }
+    s.budgets = std::move(budgets);
+  }
   for (size_t k = 0; k < s.real.size(); ++k) {
     const RealTaskData& task = s.real[k];
     s.probabilities_cpu.push_back(

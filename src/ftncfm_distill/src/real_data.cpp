@@ -79,8 +79,9 @@ RealTaskSet buildRealTasks(const Dataset& data, const RealDataOptions& options,
   }
   if (options.weights != nullptr && !dataset_id.empty() && !options.weights->dataset_id.empty() &&
       options.weights->dataset_id != dataset_id) {
-    throw std::invalid_argument("weights file " + options.weights->path + " was computed on data set " +
-                                options.weights->dataset_id + ", not on " + dataset_id);
+    throw std::invalid_argument("weights file " + options.weights->path +
+                                " was computed on data set " + options.weights->dataset_id +
+                                ", not on " + dataset_id);
   }
   if (data.train_indices.empty()) throw std::invalid_argument("real data: no training samples");
 
@@ -142,8 +143,9 @@ RealTaskSet buildRealTasks(const Dataset& data, const RealDataOptions& options,
     } else {
       p = samplingProbabilities(weights, options.gamma);
       if (options.weighting == RealWeighting::kPermuted) {
-        const auto order = permutation(p.size(), deriveSeed(options.seed, SeedStream::kPermuteWeights,
-                                                            static_cast<uint64_t>(task.task_index)));
+        const auto order =
+            permutation(p.size(), deriveSeed(options.seed, SeedStream::kPermuteWeights,
+                                             static_cast<uint64_t>(task.task_index)));
         std::vector<double> shuffled(p.size());
         for (size_t i = 0; i < p.size(); ++i) shuffled[i] = p[order[i]];
         p.swap(shuffled);
@@ -159,26 +161,29 @@ RealTaskSet buildRealTasks(const Dataset& data, const RealDataOptions& options,
   return set;
 }
 
-void computeRealFeatures(RealTaskSet& set, GuideFeatures& network, int64_t chunk) {
+void computeTaskFeatures(RealTaskSet& set, size_t k, GuideFeatures& network, int64_t chunk) {
   if (chunk <= 0) throw std::invalid_argument("feature chunk must be positive");
+  if (k >= set.tasks.size())
+    throw std::out_of_range("computeTaskFeatures: no task " + std::to_string(k));
   at::NoGradGuard no_grad;
-  const at::Device device = network.parameters().empty() ? at::Device(at::kCPU)
-                                                         : network.parameters().front().device();
-  for (size_t k = 0; k < set.tasks.size(); ++k) {
-    RealTaskData& task = set.tasks[k];
-    std::vector<at::Tensor> parts;
-    for (int64_t start = 0; start < task.size(); start += chunk) {
-      const int64_t length = std::min(chunk, task.size() - start);
-      const std::vector<std::string> texts(
-          set.row_instructions[k].begin() + start,
-          set.row_instructions[k].begin() + start + length);
-      parts.push_back(network.featuresWithInstructions(
-          task.images.narrow(0, start, length).to(device).to(at::kFloat).div(255.0),
-          task.states.narrow(0, start, length).to(device),
-          task.actions.narrow(0, start, length).to(device), texts));
-    }
-    task.features = at::cat(parts, 0);
+  const at::Device device =
+      network.parameters().empty() ? at::Device(at::kCPU) : network.parameters().front().device();
+  RealTaskData& task = set.tasks[k];
+  std::vector<at::Tensor> parts;
+  for (int64_t start = 0; start < task.size(); start += chunk) {
+    const int64_t length = std::min(chunk, task.size() - start);
+    const std::vector<std::string> texts(set.row_instructions[k].begin() + start,
+                                         set.row_instructions[k].begin() + start + length);
+    parts.push_back(network.featuresWithInstructions(
+        task.images.narrow(0, start, length).to(device).to(at::kFloat).div(255.0),
+        task.states.narrow(0, start, length).to(device),
+        task.actions.narrow(0, start, length).to(device), texts));
   }
+  task.features = at::cat(parts, 0);
+}
+
+void computeRealFeatures(RealTaskSet& set, GuideFeatures& network, int64_t chunk) {
+  for (size_t k = 0; k < set.tasks.size(); ++k) computeTaskFeatures(set, k, network, chunk);
 }
 
 }  // namespace distill

@@ -2,9 +2,9 @@
 
 #include <ftncfm_msgs/InfluenceRecordArray.h>
 
+#include <ftncfm_msgs/InfluenceSummary.h>
 #include "ftncfm_influence/influence_options.h"
 #include "ftncfm_influence/record_conversions.h"
-#include <ftncfm_msgs/InfluenceSummary.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,7 +14,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include "ftncfm_influence/influence_blob.h"
 #include "ftncfm_models/policy_model.h"
 #include "ftncfm_ros/conversions.h"
 #include "ftncfm_ros/parameter.h"
@@ -72,8 +71,7 @@ InfluenceCoordinator::InfluenceCoordinator(ros::NodeHandle& private_nh,
           private_nh.advertiseService("request_shard", &InfluenceCoordinator::requestShard, this)),
       submit_shard_(
           private_nh.advertiseService("submit_shard", &InfluenceCoordinator::submitShard, this)),
-      fetch_blob_(
-          private_nh.advertiseService("fetch_blob", &InfluenceCoordinator::fetchBlob, this)),
+      blobs_(private_nh, "fetch_blob", params.max_blob_piece_bytes),
       server_(private_nh, "score_influence",
               [this](const auto& goal, const auto& progress, const auto& cancel) {
                 return run(goal, progress, cancel);
@@ -109,9 +107,7 @@ ftncfm_msgs::ScoreInfluenceResult InfluenceCoordinator::run(
     job_ = job;
     job_id_ =
         job->datasetId() + "-" + job->modelBlob().checksum + "-" + std::to_string(++job_counter_);
-    blobs_.clear();
-    blobs_[job->datasetBlob().checksum] = job->datasetBlob();
-    blobs_[job->modelBlob().checksum] = job->modelBlob();
+    blobs_.serve({job->datasetBlob(), job->modelBlob()});
     last_heartbeat_.clear();
   }
   // Whatever happens below, workers must stop getting (and delivering to) this job.
@@ -280,30 +276,6 @@ bool InfluenceCoordinator::submitShard(ftncfm_msgs::SubmitShard::Request& req,
     ROS_WARN_STREAM("influence_coordinator: result of shard " << result.shard_id << " from "
                                                               << result.worker_id
                                                               << " dropped: " << res.reason);
-  }
-  return true;
-}
-
-bool InfluenceCoordinator::fetchBlob(ftncfm_msgs::FetchBlob::Request& req,
-                                     ftncfm_msgs::FetchBlob::Response& res) {
-  BlobInfo blob;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = blobs_.find(req.checksum);
-    if (it == blobs_.end()) {
-      res.found = false;
-      res.error = "no blob " + req.checksum + " is served (only the current job's files are)";
-      return true;
-    }
-    blob = it->second;
-  }
-  try {
-    const uint32_t n = std::min(std::max<uint32_t>(req.max_bytes, 1), params_.max_blob_piece_bytes);
-    res.data = readFilePiece(blob.path, req.offset, n, &res.total_bytes);
-    res.found = true;
-  } catch (const std::exception& err) {
-    res.found = false;
-    res.error = err.what();
   }
   return true;
 }

@@ -5,22 +5,10 @@
 #include <set>
 #include <stdexcept>
 
+#include "ftncfm_core/blob_cache.h"
 #include "ftncfm_influence/elite_selection.h"
-#include "ftncfm_influence/influence_blob.h"
 
 namespace ftncfm::influence {
-namespace {
-
-BlobInfo describeBlob(const std::string& path) {
-  BlobInfo blob;
-  blob.path = path;
-  blob.checksum = fileChecksum(path);
-  blob.bytes = std::filesystem::file_size(path);
-  return blob;
-}
-
-}  // namespace
-
 void InfluenceJobParams::validate() const {
   if (dataset_path.empty()) throw std::invalid_argument("dataset_path is empty");
   if (model_path.empty()) throw std::invalid_argument("model_path is empty");

@@ -7,7 +7,7 @@
 #include <mutex>
 #include <set>
 
-#include "ftncfm_influence/influence_blob.h"
+#include "ftncfm_core/blob_cache.h"
 #include "influence_node_client.h"
 
 namespace ftncfm::influence {

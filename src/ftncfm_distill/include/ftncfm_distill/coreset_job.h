@@ -16,9 +16,12 @@
 #include <vector>
 
 #include "ftncfm_distill/distill_params.h"
+#include "ftncfm_distill/task_distillation.h"
 
 namespace ftncfm {
 namespace distill {
+
+struct RealTaskSet;
 
 struct CoresetJobSpec {
   std::string dataset_path;  // data set cache (required)
@@ -67,11 +70,22 @@ struct CoresetJobCallbacks {
   std::function<void(const std::string& stage)> stage;  // "load", "features", "distill", "export"
   std::function<void(const CoresetIteration&)> iteration;  // after every NCFM iteration
   std::function<bool()> cancelled;  // NCFM only; a cancelled run exports nothing
+  // independent_tasks only: distills the tasks elsewhere (distill_node hands them to distill
+  // workers) and returns one TaskCoreset per assignment, in order; throws to abort (nothing is
+  // exported then). Unset: the tasks run one after another in this process.
+  std::function<std::vector<TaskCoreset>(const std::vector<TaskAssignment>&)> distribute_tasks;
 };
+
+// The assignments of an independent-tasks run (one per task, in task order): each task's p as
+// the method made it, its budget and taskParams. The job's inputs to distribute_tasks.
+std::vector<TaskAssignment> taskAssignments(const RealTaskSet& real,
+                                            const std::vector<int64_t>& budgets,
+                                            const DistillParams& params);
 
 // validate(spec), then the work. Throws std::runtime_error on unreadable inputs and on a cancelled
 // run (nothing is exported then).
-CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallbacks& callbacks = {});
+CoresetJobResult runCoresetJob(const CoresetJobSpec& spec,
+                               const CoresetJobCallbacks& callbacks = {});
 
 }  // namespace distill
 }  // namespace ftncfm

@@ -13,10 +13,12 @@
 #include <ros/ros.h>
 
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <string>
 
 #include "ftncfm_distill/coreset_job.h"
+#include "ftncfm_distill/distill_task_coordinator.h"
 #include "ftncfm_ros/job_action_server.h"
 
 namespace ftncfm {
@@ -29,6 +31,9 @@ struct DistillNodeParams {
   CoresetJobSpec defaults;
   // How long a use_weights_topic goal waits for the first InfluenceRecordArray, seconds.
   double weights_topic_timeout = 10.0;
+  // Tasks go to distill_worker nodes (needs defaults.params.independent_tasks).
+  bool distill_workers = false;
+  DistillTaskCoordinatorParams coordinator;
 
   // Reads the private parameters of nh; throws std::invalid_argument naming a bad one.
   static DistillNodeParams loadFromROS(const ros::NodeHandle& nh);
@@ -47,8 +52,8 @@ class DistillNode {
   DistillNode(ros::NodeHandle& private_nh, DistillNodeParams params);
 
  private:
-  ftncfm_msgs::DistillResult run(const ftncfm_msgs::DistillGoal& goal,
-                                 const ProgressSink& progress, const CancelToken& cancel);
+  ftncfm_msgs::DistillResult run(const ftncfm_msgs::DistillGoal& goal, const ProgressSink& progress,
+                                 const CancelToken& cancel);
   void onRecords(const ftncfm_msgs::InfluenceRecordArray::ConstPtr& records);
   // Writes the latest records as an influence results file at `path`, waiting up to
   // weights_topic_timeout for the first; throws when none came.
@@ -60,6 +65,7 @@ class DistillNode {
   std::mutex records_mutex_;
   std::condition_variable records_arrived_;
   ftncfm_msgs::InfluenceRecordArray::ConstPtr records_;
+  std::unique_ptr<DistillTaskCoordinator> coordinator_;  // distill_workers only
   ftncfm_ros::JobActionServer<ftncfm_msgs::DistillAction> server_;
 };
 

@@ -64,6 +64,12 @@ struct DistillParams {
   double ratio = 0.05;
   uint64_t seed = 42;  // every random choice (init, psi init, noise, minibatches) derives from it
 
+  // false: one psi serves every task (its ascent step sums the tasks' frequency gradients), one
+  // plateau rule for the run. true: each task is distilled on its own (taskParams: its own psi,
+  // seed, plateau rule and checkpoint), so tasks can go to distill workers on other machines and
+  // the result does not depend on where each task ran.
+  bool independent_tasks = false;
+
   // Stopping: the iteration cap, and a plateau rule over window means of the loss.
   int64_t max_iterations = 1000;
   int64_t plateau_window = 100;           // iterations per window; 0 disables the plateau rule
@@ -129,6 +135,9 @@ std::string paramsJson(const DistillParams& params);
 // The parameters a checkpoint's trajectory depends on (all but the checkpoint path and period,
 // resume and the device), as JSON text: a resume refuses a checkpoint whose text differs.
 std::string trajectoryJson(const DistillParams& params);
+// The inverse of paramsJson (a distill worker receives its task's parameters so); throws
+// std::invalid_argument naming a missing or mistyped key or an unknown enum name.
+DistillParams paramsFromJson(const std::string& text);
 
 }  // namespace distill
 }  // namespace ftncfm

@@ -66,7 +66,10 @@ class Distiller {
   // Validates params and data, freezes the network's parameters (requires_grad false), sizes the
   // per-task budgets (taskBudgets) and initializes the synthetic set and psi from params.seed.
   // The network must outlive the Distiller. Real features are computed on the first step or run.
-  Distiller(FeatureNetwork& network, std::vector<RealTaskData> tasks, DistillParams params);
+  // budgets: one per task to use instead of taskBudgets over these tasks (an independently
+  // distilled task keeps the budget it has in the whole set).
+  Distiller(FeatureNetwork& network, std::vector<RealTaskData> tasks, DistillParams params,
+            std::vector<int64_t> budgets = {});
   ~Distiller();
   Distiller(const Distiller&) = delete;
   Distiller& operator=(const Distiller&) = delete;

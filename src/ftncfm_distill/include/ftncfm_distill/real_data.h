@@ -27,17 +27,18 @@ struct RealDataOptions {
   int image_width = 0;  // the model's input size (> 0); other sizes go through resizeImage
   int image_height = 0;
   RealWeighting weighting = RealWeighting::kUniform;
-  const SampleWeights* weights = nullptr;  // required unless kUniform; must cover every training sample
-  double gamma = 0.05;                     // the uniform floor of samplingProbabilities
-  uint64_t seed = 42;                      // kPermuted's shuffle (deriveSeed(seed, kPermuteWeights, t))
+  const SampleWeights* weights =
+      nullptr;          // required unless kUniform; must cover every training sample
+  double gamma = 0.05;  // the uniform floor of samplingProbabilities
+  uint64_t seed = 42;   // kPermuted's shuffle (deriveSeed(seed, kPermuteWeights, t))
 };
 
 // The real side of every task, tasks in order of name (task_index = position), rows in data set
 // order, plus what the export and the manifest need per row.
 struct RealTaskSet {
-  std::vector<RealTaskData> tasks;  // images uint8 [N, 3, H, W]; features left undefined
-  std::vector<std::vector<size_t>> indices;               // per task: index into data.samples
-  std::vector<std::vector<double>> weights;               // per task: w per row (empty: uniform)
+  std::vector<RealTaskData> tasks;           // images uint8 [N, 3, H, W]; features left undefined
+  std::vector<std::vector<size_t>> indices;  // per task: index into data.samples
+  std::vector<std::vector<double>> weights;  // per task: w per row (empty: uniform)
   std::vector<std::vector<std::string>> row_instructions;  // per task: each row's own instruction
 
   // Training samples per task, for taskBudgets.
@@ -57,6 +58,8 @@ RealTaskSet buildRealTasks(const Dataset& data, const RealDataOptions& options,
 // Fills tasks[k].features with the network's h of each row under the row's own instruction (as
 // the feature job computes it), in chunks, without gradients.
 void computeRealFeatures(RealTaskSet& set, GuideFeatures& network, int64_t chunk = 256);
+// The same for task k alone (computeRealFeatures runs it for every task).
+void computeTaskFeatures(RealTaskSet& set, size_t k, GuideFeatures& network, int64_t chunk = 256);
 
 }  // namespace distill
 }  // namespace ftncfm

@@ -5,8 +5,8 @@
 // 1 when the work fails.
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <cstdlib>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -47,7 +47,10 @@ options:
   --synthetic-batch N    NCFM synthetic minibatch per task (default 32)
   --real-side SIDE       weighted (default) or sampled
   --plateau-window N     plateau rule window, 0 = off (default 100)
-  --checkpoint PATH      NCFM checkpoint (resumed when it exists)
+  --checkpoint PATH      NCFM checkpoint (resumed when it exists; PATH.taskK per task with
+                         --independent-tasks true)
+  --independent-tasks B  true: each task distilled on its own psi and seed, as distill workers
+                         do (default false: one psi for all tasks)
   --device DEV           cpu (default), cuda, cuda:1
   --threads N            torch threads (default 1)
   and every other option of config/distill.yaml as --name-with-dashes VALUE
@@ -69,11 +72,12 @@ CoresetJobSpec parse(int argc, char** argv) {
       std::exit(0);
     }
   }
-  const std::map<std::string, std::string*> paths = {{"--dataset", &spec.dataset_path},
-                                                     {"--guide", &spec.guide_path},
-                                                     {"--weights", &spec.weights_path},
-                                                     {"--out", &spec.out_dir},
-                                                     {"--checkpoint", &spec.params.checkpoint_path}};
+  const std::map<std::string, std::string*> paths = {
+      {"--dataset", &spec.dataset_path},
+      {"--guide", &spec.guide_path},
+      {"--weights", &spec.weights_path},
+      {"--out", &spec.out_dir},
+      {"--checkpoint", &spec.params.checkpoint_path}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("--", 0) != 0) usageError("unexpected argument '" + arg + "'");
@@ -90,9 +94,8 @@ CoresetJobSpec parse(int argc, char** argv) {
       ftncfm::distill::setCoresetOption(spec, name, value);
     } catch (const std::invalid_argument& error) {
       const std::string what = error.what();  // "option NAME: bad value ..." or "unknown ..."
-      usageError(what.rfind("unknown option", 0) == 0
-                     ? "unknown option '" + arg + "'"
-                     : arg + what.substr(what.find(':')));
+      usageError(what.rfind("unknown option", 0) == 0 ? "unknown option '" + arg + "'"
+                                                      : arg + what.substr(what.find(':')));
     }
   }
   try {

@@ -6,7 +6,6 @@
 // config/influence_coordinator.yaml; protocol: docs/influence.md.
 #pragma once
 
-#include <ftncfm_msgs/FetchBlob.h>
 #include <ftncfm_msgs/RequestShard.h>
 #include <ftncfm_msgs/ScoreInfluenceAction.h>
 #include <ftncfm_msgs/SubmitShard.h>
@@ -19,6 +18,7 @@
 #include <string>
 
 #include "ftncfm_influence/influence_job.h"
+#include "ftncfm_ros/blob_transfer.h"
 #include "ftncfm_ros/job_action_server.h"
 
 namespace ftncfm::influence {
@@ -48,7 +48,6 @@ class InfluenceCoordinator {
   bool requestShard(ftncfm_msgs::RequestShard::Request& req,
                     ftncfm_msgs::RequestShard::Response& res);
   bool submitShard(ftncfm_msgs::SubmitShard::Request& req, ftncfm_msgs::SubmitShard::Response& res);
-  bool fetchBlob(ftncfm_msgs::FetchBlob::Request& req, ftncfm_msgs::FetchBlob::Response& res);
   void onHeartbeat(const ftncfm_msgs::WorkerHeartbeat::ConstPtr& msg);
 
   InfluenceCoordinatorParams params_;
@@ -56,7 +55,6 @@ class InfluenceCoordinator {
   std::shared_ptr<InfluenceScoringJob> job_;  // set only while shards are being scored
   std::string job_id_;
   uint64_t job_counter_ = 0;
-  std::map<std::string, BlobInfo> blobs_;  // by checksum: what the last job serves
   std::map<std::string, ftncfm_msgs::WorkerHeartbeat> last_heartbeat_;
 
   ros::Publisher records_pub_;
@@ -64,7 +62,7 @@ class InfluenceCoordinator {
   ros::Subscriber heartbeats_;
   ros::ServiceServer request_shard_;
   ros::ServiceServer submit_shard_;
-  ros::ServiceServer fetch_blob_;
+  ftncfm_ros::BlobServer blobs_;  // ~fetch_blob: the current job's data set and checkpoint
   ftncfm_ros::JobActionServer<ftncfm_msgs::ScoreInfluenceAction> server_;
 };
 

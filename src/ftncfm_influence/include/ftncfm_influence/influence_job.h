@@ -11,10 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/blob_cache.h"
 #include "ftncfm_core/progress.h"
+#include "ftncfm_core/shard_scheduler.h"
 #include "ftncfm_influence/influence_engine.h"
 #include "ftncfm_influence/influence_results.h"
-#include "ftncfm_influence/influence_scheduler.h"
 
 namespace ftncfm::influence {
 
@@ -35,12 +36,6 @@ struct InfluenceJobParams {
 };
 
 // A file the job serves to workers.
-struct BlobInfo {
-  std::string path;
-  std::string checksum;  // fileChecksum
-  uint64_t bytes = 0;
-};
-
 struct ScoringShard {
   uint32_t id = 0;
   size_t task = 0;     // index into tasks()

@@ -7,24 +7,16 @@
 #include <ftncfm_msgs/RequestShard.h>
 #include <ros/ros.h>
 
-#include <atomic>
 #include <memory>
-#include <mutex>
 #include <string>
 
-#include "ftncfm_influence/influence_blob.h"
 #include "ftncfm_influence/influence_engine.h"
+#include "ftncfm_ros/shard_worker.h"
 
 namespace ftncfm::influence {
 
 struct InfluenceWorkerParams {
-  std::string worker_id;                               // default: the node's name
-  std::string coordinator = "/influence_coordinator";  // namespace of the coordinator's interfaces
-  std::string work_dir;                                // default: $ROS_HOME/ftncfm_influence/<id>
-  int threads = 1;                                     // torch threads while scoring
-  double heartbeat_rate = 5.0;                         // Hz
-  double poll_period = 0.5;              // s between asks when the coordinator is away
-  uint32_t blob_piece_bytes = 4u << 20;  // bytes per FetchBlob call
+  ftncfm_ros::ShardWorkerParams worker;  // id, coordinator (/influence_coordinator), work_dir, ...
   // Fault injection for tests and demos (0 = off): exit abruptly after this many chunks of a
   // shard (a crash mid-shard), and sleep this long after every chunk (a slow machine).
   int die_after_chunks = 0;
@@ -42,23 +34,11 @@ class InfluenceWorker {
 
  private:
   void scoreAssignment(const ftncfm_msgs::RequestShard::Response& shard);
-  std::string fetch(const std::string& checksum, uint64_t bytes);
-  void heartbeat(const ros::TimerEvent&);
 
   InfluenceWorkerParams params_;
-  ros::NodeHandle nh_;
-  BlobCache cache_;
-  ros::Publisher heartbeat_pub_;
-  ros::Timer heartbeat_timer_;
+  ftncfm_ros::ShardWorker worker_;
   std::unique_ptr<InfluenceEngine> engine_;
   std::string engine_key_;  // dataset + model checksums of engine_
-
-  std::mutex state_mutex_;  // guards the heartbeat fields
-  uint8_t state_ = 0;
-  std::string job_id_;
-  uint32_t shard_id_ = 0;
-  uint32_t chunks_done_ = 0;
-  uint32_t chunks_total_ = 0;
 };
 
 }  // namespace ftncfm::influence

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace ftncfm::influence {
+namespace ftncfm {
 
 class ShardScheduler {
  public:
@@ -57,4 +57,4 @@ class ShardScheduler {
   size_t reassignments_ = 0;
 };
 
-}  // namespace ftncfm::influence
+}  // namespace ftncfm

@@ -1,4 +1,4 @@
-#include "ftncfm_influence/influence_blob.h"
+#include "ftncfm_core/blob_cache.h"
 
 #include <unistd.h>
 
@@ -7,10 +7,20 @@
 #include <fstream>
 #include <stdexcept>
 
-namespace ftncfm::influence {
+namespace ftncfm {
 namespace {
 namespace fs = std::filesystem;
 }  // namespace
+
+BlobInfo describeBlob(const std::string& path) {
+  BlobInfo blob;
+  blob.path = path;
+  blob.checksum = fileChecksum(path);
+  std::error_code error;
+  blob.bytes = fs::file_size(path, error);
+  if (error) throw std::runtime_error("cannot read the size of " + path + ": " + error.message());
+  return blob;
+}
 
 std::vector<uint8_t> readFilePiece(const std::string& path, uint64_t offset, uint32_t max_bytes,
                                    uint64_t* total_bytes) {
@@ -84,4 +94,4 @@ std::string BlobCache::ensure(const std::string& checksum, uint64_t expected_byt
   return path;
 }
 
-}  // namespace ftncfm::influence
+}  // namespace ftncfm

@@ -9,7 +9,17 @@
 
 #include "ftncfm_core/checksum.h"  // fileChecksum names every blob
 
-namespace ftncfm::influence {
+namespace ftncfm {
+
+// A file served as a blob: where it is, its checksum (the blob's name) and size.
+struct BlobInfo {
+  std::string path;
+  std::string checksum;  // fileChecksum
+  uint64_t bytes = 0;
+};
+
+// The BlobInfo of a file (reads it whole for the checksum); throws naming the file.
+BlobInfo describeBlob(const std::string& path);
 
 // Bytes [offset, offset + max_bytes) of a file (fewer at its end); throws naming the file.
 std::vector<uint8_t> readFilePiece(const std::string& path, uint64_t offset, uint32_t max_bytes,
@@ -34,4 +44,4 @@ class BlobCache {
   std::string dir_;
 };
 
-}  // namespace ftncfm::influence
+}  // namespace ftncfm

@@ -1,8 +1,8 @@
-#include "ftncfm_influence/influence_scheduler.h"
+#include "ftncfm_core/shard_scheduler.h"
 
 #include <stdexcept>
 
-namespace ftncfm::influence {
+namespace ftncfm {
 
 ShardScheduler::ShardScheduler(size_t shards, double heartbeat_timeout)
     : state_(shards), timeout_(heartbeat_timeout) {
@@ -76,4 +76,4 @@ size_t ShardScheduler::liveWorkers(double now) const {
   return live;
 }
 
-}  // namespace ftncfm::influence
+}  // namespace ftncfm
