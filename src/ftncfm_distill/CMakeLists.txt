@@ -126,8 +126,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_distill_cli test/test_distill_cli.cpp)
   target_link_libraries(test_distill_cli ftncfm_coreset nlohmann_json::nlohmann_json gtest_main)
   target_compile_definitions(test_distill_cli PRIVATE
-                             DISTILL_CLI="$<TARGET_FILE:ftncfm_distill_cli>")
-  add_dependencies(test_distill_cli ftncfm_distill_cli)
+                             DISTILL_CLI="$<TARGET_FILE:ftncfm_distill_cli>"
+                             INGEST_CLI="$<TARGET_FILE:ftncfm_ingest_cli>"
+                             TRAIN_CLI="$<TARGET_FILE:ftncfm_train>")
+  add_dependencies(test_distill_cli ftncfm_distill_cli ftncfm_ingest_cli ftncfm_train)
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_distill_node test/distill_node.test test/test_distill_node.cpp)

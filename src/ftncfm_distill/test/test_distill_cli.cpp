@@ -2,13 +2,13 @@
 // samples; --help and bad arguments do no work.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_core/test_support/temp_dir.h"
@@ -81,7 +81,7 @@ TEST_F(DistillCliTest, EveryMethodWritesTheBudgetedSampleCount) {
     SCOPED_TRACE(method);
     const std::string out = dir_->file("out_" + method);
     const CliRun r = run(common() + " --weights " + weights_ + " --method " + method +
-                      " --ratio 0.2 --out " + out);
+                         " --ratio 0.2 --out " + out);
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("coreset " + method + ": 7 samples"), std::string::npos) << r.output;
     ASSERT_TRUE(fs::is_regular_file(out + "/coreset.bag"));
@@ -111,6 +111,47 @@ TEST_F(DistillCliTest, EveryMethodWritesTheBudgetedSampleCount) {
   const CliRun uniform =
       run(common() + " --method uniform_ncfm --ratio 0.2 --out " + dir_->file("out_plain"));
   EXPECT_EQ(uniform.status, 0) << uniform.output;
+}
+
+// The product's promise in miniature: the coreset bag is data like any other. The project's own
+// ingest command reads it at the model's size, and its own training command trains a policy on
+// all of it, validating on the source data set's validation split.
+TEST_F(DistillCliTest, ACoresetIngestsAndTrainsWithTheNormalCommands) {
+  const std::string out = dir_->file("trainable");
+  const CliRun distilled = run(common() + " --method uniform_ncfm --ratio 0.2 --out " + out);
+  ASSERT_EQ(distilled.status, 0) << distilled.output;
+  const Dataset source = loadDatasetCache(files_.dataset_path);
+  auto join = [](const std::vector<std::string>& names) {
+    std::string text;
+    for (const std::string& name : names) text += (text.empty() ? "" : ",") + name;
+    return text;
+  };
+  const std::string cache = out + "/coreset.ftncfmds";
+  const std::string ingest = std::string(INGEST_CLI) + " -o " + cache +
+                             " --segmentation markers --image_width 16 --image_height 16" +
+                             " --joint_names " + join(source.state_names) + " --action_names " +
+                             join(source.action_names) + " --action_rate_hz " +
+                             std::to_string(source.control_rate_hz) + " " + out +
+                             "/coreset.bag > " + dir_->file("ingest.log") + " 2>&1";
+  ASSERT_EQ(std::system(ingest.c_str()), 0)
+      << "ftncfm_ingest failed: see " << dir_->file("ingest.log");
+  const Dataset coreset = loadDatasetCache(cache);
+  ASSERT_EQ(coreset.samples.size(), 7u);
+
+  const std::string policy = out + "/policy.ckpt", result = out + "/train.json";
+  const std::string train = std::string(TRAIN_CLI) + " --data " + cache + " --validation-data " +
+                            files_.dataset_path + " --out " + policy + " --result " + result +
+                            " --image-size 16 --cnn-channels 8,16 --d-model 16 --heads 2" +
+                            " --layers 1 --feedforward 32 --action-hidden 16" +
+                            " --batch 4 --max-steps 20 --eval-every 5 --threads 1 > " +
+                            dir_->file("train.log") + " 2>&1";
+  ASSERT_EQ(std::system(train.c_str()), 0)
+      << "ftncfm_train failed: see " << dir_->file("train.log");
+  ASSERT_TRUE(fs::is_regular_file(policy));
+  std::ifstream in(result);
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_GT(summary.at("steps").get<int64_t>(), 0);
+  EXPECT_EQ(summary.at("train_samples").get<int64_t>(), 7);  // every coreset sample, none held out
 }
 
 TEST_F(DistillCliTest, HelpAndBadArgumentsDoNoWork) {
@@ -162,8 +203,8 @@ TEST_F(DistillCliTest, ProblemsFoundAfterLoadingFailBeforeTheWork) {
       << w.output;
   // An output directory that cannot be made.
   std::ofstream(dir_->file("a_file")) << "x";
-  const CliRun o = run(common() + " --method uniform_ncfm --ratio 0.2 --out " +
-                       dir_->file("a_file") + "/sub");
+  const CliRun o =
+      run(common() + " --method uniform_ncfm --ratio 0.2 --out " + dir_->file("a_file") + "/sub");
   EXPECT_EQ(o.status, 1) << o.output;
   EXPECT_NE(o.output.find("cannot create output directory"), std::string::npos) << o.output;
 }
