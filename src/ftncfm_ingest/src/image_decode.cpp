@@ -11,17 +11,46 @@ namespace {
 
 struct RawLayout {
   int channels;
+  int depth;   // CV_8U or CV_16U
   int to_rgb;  // cv::cvtColor code, or -1 for a plain copy
 };
 
+// Encodings that hold distances, disparities or other single-channel measurements, not what a
+// colour camera sees: V must be the colour camera, so these are refused rather than shown as grey.
+bool isMeasurementEncoding(const std::string& encoding) {
+  static const char* kMeasurement[] = {"16UC1", "16SC1", "32FC1", "32SC1", "64FC1", "8SC1",
+                                       "8UC1",  "16UC2", "32FC2", "32FC3", "32FC4"};
+  for (const char* name : kMeasurement) {
+    if (encoding == name) return true;
+  }
+  return false;
+}
+
 RawLayout rawLayout(const std::string& encoding) {
-  if (encoding == "rgb8") return {3, -1};
-  if (encoding == "bgr8") return {3, cv::COLOR_BGR2RGB};
-  if (encoding == "rgba8") return {4, cv::COLOR_RGBA2RGB};
-  if (encoding == "bgra8") return {4, cv::COLOR_BGRA2RGB};
-  if (encoding == "mono8") return {1, cv::COLOR_GRAY2RGB};
+  if (encoding == "rgb8") return {3, CV_8U, -1};
+  if (encoding == "bgr8") return {3, CV_8U, cv::COLOR_BGR2RGB};
+  if (encoding == "rgba8") return {4, CV_8U, cv::COLOR_RGBA2RGB};
+  if (encoding == "bgra8") return {4, CV_8U, cv::COLOR_BGRA2RGB};
+  if (encoding == "mono8") return {1, CV_8U, cv::COLOR_GRAY2RGB};
+  // 16-bit intensities: scaled to 8 bits (x / 257, so 65535 -> 255).
+  if (encoding == "rgb16") return {3, CV_16U, -1};
+  if (encoding == "bgr16") return {3, CV_16U, cv::COLOR_BGR2RGB};
+  if (encoding == "rgba16") return {4, CV_16U, cv::COLOR_RGBA2RGB};
+  if (encoding == "bgra16") return {4, CV_16U, cv::COLOR_BGRA2RGB};
+  if (encoding == "mono16") return {1, CV_16U, cv::COLOR_GRAY2RGB};
+  if (isMeasurementEncoding(encoding)) {
+    throw std::invalid_argument("image encoding '" + encoding +
+                                "' is a depth or measurement image, not a colour camera image: "
+                                "point image_topic at the colour camera");
+  }
+  if (encoding.rfind("bayer_", 0) == 0) {
+    throw std::invalid_argument("image encoding '" + encoding +
+                                "' is a raw Bayer mosaic: debayer it first (image_proc's "
+                                "image_color topic) and ingest that");
+  }
   throw std::invalid_argument("unsupported image encoding '" + encoding +
-                              "' (supported: rgb8, bgr8, rgba8, bgra8, mono8)");
+                              "' (supported: rgb8, bgr8, rgba8, bgra8, mono8, rgb16, bgr16, "
+                              "rgba16, bgra16, mono16)");
 }
 
 Image fromRgbMat(const cv::Mat& rgb) {
@@ -48,7 +77,8 @@ Image decodeRawImage(const std::string& encoding, uint32_t width, uint32_t heigh
                      const uint8_t* data, size_t size) {
   const RawLayout layout = rawLayout(encoding);
   if (width == 0 || height == 0) throw std::invalid_argument("image is empty (0 pixels)");
-  const size_t row_bytes = static_cast<size_t>(width) * layout.channels;
+  const size_t row_bytes =
+      static_cast<size_t>(width) * layout.channels * (layout.depth == CV_16U ? 2 : 1);
   if (step < row_bytes || size != static_cast<size_t>(step) * height) {
     throw std::invalid_argument("image data is " + std::to_string(size) + " bytes, but " +
                                 std::to_string(width) + "x" + std::to_string(height) + " " +
@@ -56,8 +86,14 @@ Image decodeRawImage(const std::string& encoding, uint32_t width, uint32_t heigh
                                 std::to_string(static_cast<size_t>(step) * height) +
                                 " (and step >= " + std::to_string(row_bytes) + ")");
   }
-  const cv::Mat view(static_cast<int>(height), static_cast<int>(width), CV_8UC(layout.channels),
-                     const_cast<uint8_t*>(data), step);
+  cv::Mat view(static_cast<int>(height), static_cast<int>(width),
+               CV_MAKETYPE(layout.depth, layout.channels), const_cast<uint8_t*>(data), step);
+  if (layout.depth == CV_16U) {
+    // ROS 16-bit images are little-endian on every platform this runs on (is_bigendian = 0).
+    cv::Mat eight;
+    view.convertTo(eight, CV_8U, 1.0 / 257.0);
+    view = eight;
+  }
   if (layout.to_rgb < 0) return fromRgbMat(view);
   cv::Mat rgb;
   cv::cvtColor(view, rgb, layout.to_rgb);
@@ -65,18 +101,39 @@ Image decodeRawImage(const std::string& encoding, uint32_t width, uint32_t heigh
 }
 
 Image decodeCompressedImage(const std::string& format, const uint8_t* data, size_t size) {
-  const bool jpeg = size >= 2 && data[0] == 0xFF && data[1] == 0xD8;
-  const bool png =
-      size >= 4 && data[0] == 0x89 && data[1] == 'P' && data[2] == 'N' && data[3] == 'G';
-  if (!jpeg && !png) {
-    throw std::invalid_argument("compressed image (format '" + format +
-                                "') is neither JPEG (FF D8) nor PNG (89 50 4E 47)");
+  // compressed_depth_image_transport: "<encoding>; compressedDepth [png|rvl]", a depth map.
+  if (format.find("compressedDepth") != std::string::npos) {
+    throw std::invalid_argument("compressed image format '" + format +
+                                "' is a depth map (compressedDepth), not a colour camera image: "
+                                "point compressed_image_topic at the colour camera");
   }
   // image_transport writes "<source encoding>; <codec> compressed <file encoding>".
   std::string source = trim(format.substr(0, format.find(';')));
   std::string packed;
   const auto compressed = format.find("compressed");
   if (compressed != std::string::npos) packed = trim(format.substr(compressed + 10));
+  if (isMeasurementEncoding(source) || isMeasurementEncoding(packed)) {
+    throw std::invalid_argument("compressed image format '" + format +
+                                "' holds a depth or measurement image (" +
+                                (isMeasurementEncoding(source) ? source : packed) +
+                                "), not a colour camera image: point compressed_image_topic at "
+                                "the colour camera");
+  }
+  const bool jpeg = size >= 2 && data[0] == 0xFF && data[1] == 0xD8;
+  const bool png =
+      size >= 4 && data[0] == 0x89 && data[1] == 'P' && data[2] == 'N' && data[3] == 'G';
+  if (!jpeg && !png) {
+    // Name the codec the format claims (e.g. "rgb8; qoi compressed rgb8" or plain "qoi").
+    std::string codec = format.find(';') == std::string::npos
+                            ? trim(format)
+                            : trim(format.substr(format.find(';') + 1));
+    if (codec.find(' ') != std::string::npos) codec = codec.substr(0, codec.find(' '));
+    const bool claims_known = codec.empty() || codec == "jpeg" || codec == "jpg" || codec == "png";
+    throw std::invalid_argument(
+        "compressed image (format '" + format + "') is neither JPEG (FF D8) nor PNG (89 50 4E 47)" +
+        (claims_known ? std::string()
+                      : ": codec '" + codec + "' is not supported (JPEG and PNG are)"));
+  }
   const bool mono = source == "mono8" || packed == "mono8";
   const cv::Mat buffer(1, static_cast<int>(size), CV_8UC1, const_cast<uint8_t*>(data));
   const cv::Mat decoded = cv::imdecode(buffer, mono ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);

@@ -100,6 +100,70 @@ TEST(ImageDecode, CompressedChannelOrderFollowsTheFormat) {
   }
 }
 
+// The formats real robots record besides 8-bit colour: 16-bit intensities are decoded (scaled to
+// 8 bits), depth and other measurement images, raw Bayer mosaics and codecs other than JPEG and
+// PNG are refused with what they are (a depth PNG was once ingested as a near-black image).
+TEST(ImageDecode, SixteenBitIntensitiesScaleToEightBits) {
+  const std::vector<uint16_t> mono16 = {0, 65535};
+  const Image mono =
+      decodeRawImage("mono16", 2, 1, 4, reinterpret_cast<const uint8_t*>(mono16.data()), 4);
+  EXPECT_EQ(mono.rgb, (std::vector<uint8_t>{0, 0, 0, 255, 255, 255}));
+  const std::vector<uint16_t> bgr16 = {257 * 20, 257 * 10, 257 * 200, 0, 0, 65535};
+  const Image color =
+      decodeRawImage("bgr16", 2, 1, 12, reinterpret_cast<const uint8_t*>(bgr16.data()), 12);
+  EXPECT_EQ(color.rgb, (std::vector<uint8_t>{200, 10, 20, 255, 0, 0}));
+  // 16-bit colour needs twice the bytes per row of 8-bit.
+  EXPECT_THROW(decodeRawImage("rgb16", 2, 1, 6, reinterpret_cast<const uint8_t*>(bgr16.data()), 6),
+               std::invalid_argument);
+}
+
+TEST(ImageDecode, DepthBayerAndUnknownCodecsAreRefusedWithTheReason) {
+  const auto message = [](auto f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::vector<uint8_t> raw(8, 0);
+  for (const std::string encoding : {"16UC1", "32FC1"}) {
+    const std::string why =
+        message([&] { decodeRawImage(encoding, 2, 1, 4, raw.data(), raw.size()); });
+    EXPECT_NE(why.find("'" + encoding + "' is a depth or measurement image"), std::string::npos)
+        << why;
+  }
+  const std::string bayer = message([&] { decodeRawImage("bayer_rggb8", 2, 1, 2, raw.data(), 2); });
+  EXPECT_NE(bayer.find("raw Bayer mosaic: debayer it first"), std::string::npos) << bayer;
+
+  // A depth camera's PNG as image_transport writes it: 16-bit millimetres.
+  const cv::Mat depth(4, 4, CV_16UC1, cv::Scalar(1234));
+  const auto depth_png = encode(".png", depth);
+  const std::string png16 = message(
+      [&] { decodeCompressedImage("16UC1; png compressed", depth_png.data(), depth_png.size()); });
+  EXPECT_NE(png16.find("holds a depth or measurement image (16UC1)"), std::string::npos) << png16;
+  // compressed_depth_image_transport: a 12-byte config header, then the PNG.
+  std::vector<uint8_t> compressed_depth(12, 0);
+  compressed_depth.insert(compressed_depth.end(), depth_png.begin(), depth_png.end());
+  const std::string cdepth = message([&] {
+    decodeCompressedImage("16UC1; compressedDepth png", compressed_depth.data(),
+                          compressed_depth.size());
+  });
+  EXPECT_NE(cdepth.find("is a depth map (compressedDepth)"), std::string::npos) << cdepth;
+  // QOI (magic "qoif") from a codec plugin: named, not mistaken for corrupt JPEG.
+  const std::vector<uint8_t> qoi = {'q', 'o', 'i', 'f', 0, 0, 0, 4, 0, 0, 0, 4, 3, 0};
+  const std::string q =
+      message([&] { decodeCompressedImage("rgb8; qoi compressed rgb8", qoi.data(), qoi.size()); });
+  EXPECT_NE(q.find("codec 'qoi' is not supported (JPEG and PNG are)"), std::string::npos) << q;
+  // A 16-bit colour PNG is colour: decoded.
+  const cv::Mat bgr16(2, 2, CV_16UC3, cv::Scalar(0, 0, 65535));
+  const auto png_rgb16 = encode(".png", bgr16);
+  const Image im =
+      decodeCompressedImage("bgr16; png compressed bgr16", png_rgb16.data(), png_rgb16.size());
+  EXPECT_EQ(im.pixel(1, 1)[0], 255);
+  EXPECT_EQ(im.pixel(1, 1)[2], 0);
+}
+
 TEST(ImageDecode, ResizeAveragesWhenShrinking) {
   Image im;
   im.width = 4;

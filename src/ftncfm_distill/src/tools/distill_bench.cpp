@@ -46,6 +46,7 @@ and threads and reports both.
   --synthetic M      synthetic minibatch per task and iteration (default 32)
   --ratio R          synthetic set size / real (default M / N: the whole set is the minibatch);
                      a larger set at the same M must not cost more per iteration
+  --ratios R1,R2     also time the iteration at these ratios (iteration_seconds_by_ratio)
   --dim D            feature width (default 128)
   --frequencies K    frequencies per iteration (default 1024)
   --tasks T          tasks (default 1); the loss alone is timed on the first
@@ -66,7 +67,8 @@ and threads and reports both.
 struct Options {
   int64_t real = 5000;
   int64_t synthetic = 32;
-  double ratio = 0.0;  // 0: synthetic / real
+  double ratio = 0.0;          // 0: synthetic / real
+  std::vector<double> ratios;  // more ratios whose iteration is timed too
   int64_t dim = 128;
   int64_t frequencies = 1024;
   int64_t tasks = 1;
@@ -107,6 +109,14 @@ Options parse(int argc, char** argv, bool& help) {
       o.real = integer();
     } else if (arg == "--synthetic") {
       o.synthetic = integer();
+    } else if (arg == "--ratios") {
+      std::stringstream list(value());
+      for (std::string item; std::getline(list, item, ',');) {
+        const double r = std::stod(item);
+        if (!(r > 0.0 && r <= 1.0))
+          throw std::invalid_argument("--ratios: " + item + " not in (0, 1]");
+        o.ratios.push_back(r);
+      }
     } else if (arg == "--ratio") {
       const std::string text = value();
       o.ratio = std::stod(text);
@@ -244,6 +254,14 @@ int benchMain(const Options& o, const char* argv0) {
   params.psi.frequencies = o.frequencies;
   params.psi.norm = ftncfm::distill::parsePsiNorm(o.psi_norm);
   ftncfm::distill::StateFeatures network(o.dim);
+  nlohmann::json by_ratio = nlohmann::json::object();
+  for (double r : o.ratios) {
+    DistillParams at_ratio = params;
+    at_ratio.ratio = r;
+    ftncfm::distill::Distiller other(network, tasks, at_ratio);
+    other.realFeatures(0);
+    by_ratio[exact(r)] = median(timeRuns([&] { other.step(); }, o.runs, o.warmup));
+  }
   ftncfm::distill::Distiller distiller(network, std::move(tasks), params);
   distiller.realFeatures(0);  // computed once, outside the timing
 
@@ -279,6 +297,7 @@ int benchMain(const Options& o, const char* argv0) {
         {"frequencies", o.frequencies},
         {"tasks", o.tasks}}},
       {"data_ratio", params.ratio},
+      {"iteration_seconds_by_ratio", by_ratio},
       {"synthetic_set", distiller.budgets()[0]},
       {"threads", o.threads},
       {"real_side", o.real_side},

@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# One row of the coreset tables for one training seed: make the coreset (ftncfm_distill, any
+# --method), ingest its bag, train a policy on it with the full-data recipe (validating on the
+# source data set's validation split), evaluate it in closed loop. Every step is skipped when its
+# output exists and resumed where it can (training from its state, evaluation from its JSONL), so
+# the same command continues after an interruption.
+#   bash scripts/with-ros.sh bash scripts/coreset_row.sh OUT_DIR METHOD RATIO TRAIN_SEED
+# Environment: DATASET (default data/benchmark.ftds), GUIDE (the guide checkpoint, NCFM methods),
+#   WEIGHTS (stage-1 results, ftncfm / random_weights / topk), SEED_RANGE (development; the
+#   evaluation seeds), EPISODES (20), DISTILL_SEED (42), DISTILL_ARGS (more ftncfm_distill flags),
+#   EXTRA_TRAIN_ARGS (more ftncfm_train flags), THREADS (1). The recipe is the baseline's
+#   (scripts/full_data_baseline.sh; LR BATCH MAX_STEPS EVAL_EVERY PATIENCE LR_DECAYS
+#   LR_DECAY_FACTOR LR_DECAY_LATEST_STEP override it). Writes OUT_DIR/{coreset/, coreset.ftds,
+#   seed<S>/, episodes.jsonl, row.json}.
+set -eo pipefail
+[ $# -eq 4 ] || { echo "usage: coreset_row.sh OUT_DIR METHOD RATIO TRAIN_SEED" >&2; exit 2; }
+out="$1" method="$2" ratio="$3" seed="$4"
+root="$(pwd)"
+bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
+DATASET="${DATASET:-$root/data/benchmark.ftds}"
+SEED_RANGE="${SEED_RANGE:-development}"
+# shellcheck source=seed_ranges.sh
+source "$root/scripts/seed_ranges.sh"
+seed_range "$SEED_RANGE"
+EPISODES="${EPISODES:-20}"
+THREADS="${THREADS:-1}"
+DISTILL_SEED="${DISTILL_SEED:-42}"
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
+source "$root/scripts/pinned_kernels.sh"
+log() { echo "[coreset_row $(date +%H:%M:%S)] $*"; }
+mkdir -p "$out"
+
+# 1. The coreset. DISTILL_ARGS is split into flags on purpose.
+# shellcheck disable=SC2206
+distill_args=(--dataset "$DATASET" --method "$method" --ratio "$ratio" --seed "$DISTILL_SEED"
+  --threads "$THREADS" --out "$out/coreset" --checkpoint "$out/distill.ckpt" ${DISTILL_ARGS:-})
+[ -n "${GUIDE:-}" ] && distill_args+=(--guide "$GUIDE")
+[ -n "${WEIGHTS:-}" ] && distill_args+=(--weights "$WEIGHTS")
+if [ -f "$out/coreset/manifest.json" ]; then
+  log "1/4 coreset: $out/coreset kept"
+else
+  log "1/4 coreset: $method at $ratio -> $out/coreset"
+  start=$(date +%s.%N)
+  "$bin/ftncfm_distill/ftncfm_distill" "${distill_args[@]}" 2>&1 | tr '\r' '\n' |
+    grep -v '^iteration' >>"$out/distill.log" || { tail "$out/distill.log"; exit 1; }
+  /usr/bin/python3 -c "print($(date +%s.%N) - $start)" >"$out/distill_seconds.txt"
+fi
+
+# 2. Its bag through the normal ingest, at the model's input size (the bag is already at it).
+if [ -f "$out/coreset.ftds" ] && [ "$out/coreset.ftds" -nt "$out/coreset/manifest.json" ]; then
+  log "2/4 ingest: $out/coreset.ftds kept"
+else
+  log "2/4 ingest -> $out/coreset.ftds"
+  "$bin/ftncfm_ingest/ftncfm_ingest" -o "$out/coreset.ftds" --segmentation markers \
+    "$out/coreset/coreset.bag" >>"$out/ingest.log" 2>&1 || { tail "$out/ingest.log"; exit 1; }
+fi
+
+# 3. The policy, with the full-data recipe, on every coreset sample.
+dir="$out/seed$seed"
+mkdir -p "$dir"
+# shellcheck disable=SC2206
+train_args=(--data "$out/coreset.ftds" --validation-data "$DATASET" --threads "$THREADS"
+  --lr "${LR:-5e-4}" --batch "${BATCH:-64}" --max-steps "${MAX_STEPS:-16000}"
+  --eval-every "${EVAL_EVERY:-100}" --patience "${PATIENCE:-20}" --lr-decays "${LR_DECAYS:-1}"
+  --lr-decay-factor "${LR_DECAY_FACTOR:-0.1}" --lr-decay-latest-step "${LR_DECAY_LATEST_STEP:-12000}"
+  ${EXTRA_TRAIN_ARGS:-} --checkpoint-every 200 --log-every 100 --seed "$seed"
+  --out "$dir/policy.ckpt" --state "$dir/state.ckpt" --result "$dir/result.json")
+if [ -f "$dir/result.json" ] && [ -f "$dir/policy.ckpt" ]; then
+  log "3/4 training seed $seed: kept"
+else
+  [ -f "$dir/state.ckpt" ] && train_args+=(--resume "$dir/state.ckpt")
+  log "3/4 training seed $seed (progress in $dir/train.log)"
+  "$bin/ftncfm_models/ftncfm_train" "${train_args[@]}" >>"$dir/train.log" 2>&1 ||
+    { tail "$dir/train.log"; exit 1; }
+fi
+
+# 4. Closed-loop evaluation on the range's evaluation seeds (resumes from the JSONL).
+log "4/4 evaluation of seed $seed ($EPISODES episodes per task, $SEED_RANGE range)"
+"$bin/ftncfm_sim/ftncfm_evaluate" --name "seed$seed" --episodes "$EPISODES" \
+  --results-jsonl "$out/episodes.jsonl" --seed-base "$RANGE_EVAL_SEED_BASE" --threads 1 \
+  --policy "checkpoint:$dir/policy.ckpt" --report-json "$dir/evaluation.json" >>"$dir/evaluate.log" 2>&1 ||
+  { tail "$dir/evaluate.log"; exit 1; }
+/usr/bin/python3 - "$out" "$method" "$ratio" "$seed" "$SEED_RANGE" "$EPISODES" <<'PY'
+import json, sys
+out, method, ratio, seed, seed_range, episodes = sys.argv[1:]
+manifest = json.load(open(f"{out}/coreset/manifest.json"))
+result = json.load(open(f"{out}/seed{seed}/result.json"))
+report = json.load(open(f"{out}/seed{seed}/evaluation.json"))
+try:
+    distill_seconds = float(open(f"{out}/distill_seconds.txt").read())
+except (OSError, ValueError):
+    distill_seconds = None
+row_path = f"{out}/row.json"
+try:
+    row = json.load(open(row_path))
+except (OSError, ValueError):
+    row = {"method": method, "ratio": float(ratio), "seeds": {}}
+row.update({"samples": manifest.get("sample_count"), "dataset_id": manifest.get("dataset_id"),
+            "distill_status": manifest.get("status"), "distill_iterations": manifest.get("iterations"),
+            "distill_seconds": distill_seconds, "seed_range": seed_range,
+            "episodes_per_task": int(episodes)})
+row["seeds"][seed] = {"report": report, "train_steps": result.get("steps"),
+                      "train_seconds": result.get("seconds"), "stop_reason": result.get("stop_reason")}
+json.dump(row, open(row_path, "w"), indent=1, sort_keys=True)
+print(json.dumps({"row": row_path, "seed": seed, "train_steps": result.get("steps")}))
+PY
+log "done: $out/row.json"
