@@ -101,6 +101,10 @@ sensor_msgs::CompressedImage compressedImage(const SyntheticEpisode& e, uint32_t
   if (format.find("compressed rgb8") != std::string::npos)
     cv::cvtColor(file, file, cv::COLOR_BGR2RGB);
   if (format.rfind("mono8", 0) == 0) cv::cvtColor(file, file, cv::COLOR_BGR2GRAY);
+  if (format.rfind("16UC1", 0) == 0) {  // a depth camera's PNG: millimetres, 16 bits
+    cv::cvtColor(file, file, cv::COLOR_BGR2GRAY);
+    file.convertTo(file, CV_16UC1, 10.0, 500.0);
+  }
   sensor_msgs::CompressedImage msg;
   msg.format = format;
   if (!cv::imencode(png ? ".png" : ".jpg", file, msg.data)) {

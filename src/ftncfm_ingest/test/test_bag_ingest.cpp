@@ -182,6 +182,18 @@ TEST_F(BagIngestTest, DecodesCompressedAndRawEncodings) {
   }
 }
 
+// Regression (issue 15): a depth camera's "16UC1; png compressed" stream was ingested as a
+// near-black colour image with exit 0; it is refused, naming the bag, topic and what it is.
+TEST_F(BagIngestTest, ADepthCameraStreamIsRefusedNotIngestedAsBlack) {
+  SyntheticEpisode e;
+  e.compressed_format = "16UC1; png compressed";
+  bag("depth", {e});
+  const std::string why = ingestError();
+  EXPECT_NE(why.find("holds a depth or measurement image (16UC1)"), std::string::npos) << why;
+  EXPECT_NE(why.find("depth.bag"), std::string::npos) << why;
+  EXPECT_NE(why.find(bag_layout::kCompressedImageTopic), std::string::npos) << why;
+}
+
 TEST_F(BagIngestTest, MergesJointStatePublishersByName) {
   SyntheticEpisode e;
   e.joint_topics = {{"/arm/joint_states", {"shoulder", "elbow"}},
