@@ -81,7 +81,7 @@ target_link_libraries(ftncfm_distill_cli ftncfm_coreset)
 set(NCFM_REFERENCE_PY ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/ncfm_reference.py)
 
 add_executable(distill_bench src/tools/distill_bench.cpp)
-target_link_libraries(distill_bench ftncfm_distill nlohmann_json::nlohmann_json)
+target_link_libraries(distill_bench ftncfm_distill ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
 target_compile_definitions(distill_bench PRIVATE NCFM_REFERENCE_PY="${NCFM_REFERENCE_PY}")
 
 install(TARGETS ftncfm_distill ftncfm_coreset ftncfm_distill_ros

@@ -37,7 +37,7 @@ psi_schedule: cosine     # constant | cosine | step
 
 # --- the synthetic set ---------------------------------------------------------------------------
 synthetic_batch: 32      # synthetic samples per task per iteration (cost independent of the ratio)
-real_side: weighted      # weighted (p inside the average) | sampled (minibatches drawn by p)
+real_side: sampled       # sampled (minibatches drawn by p; the default, docs/distill.md) | weighted (p inside the average over all N)
 real_batch: 256          # samples per task per iteration, sampled only
 init: real_by_p          # real_by_p | gaussian
 init_noise_std: 0.2      # gaussian only: image noise std around 0.5

@@ -7,6 +7,7 @@
 
 #include "ftncfm_core/checksum.h"
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_distill/coreset_export.h"
 #include "ftncfm_distill/distiller.h"
 #include "ftncfm_distill/guide_features.h"
@@ -117,6 +118,8 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
   }
   stage("load");
   models::setTorchThreads(spec.threads);
+  // Large freed tensors stay on the heap: without this the weighted real side ran 2.6x slower.
+  tuneMallocForTorch();
   DatasetCacheInfo info;
   Dataset data = loadDatasetCache(spec.dataset_path, &info);
   // The bag names the state entries; a data set without names cannot be exported.

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_distill/distiller.h"
 #include "ftncfm_distill/guide_features.h"
 #include "ftncfm_distill/real_data.h"
@@ -130,6 +131,7 @@ struct TaskDistiller::Impl {
 TaskDistiller::TaskDistiller(const std::string& dataset_path, const std::string& guide_path,
                              const std::string& device)
     : impl_(std::make_unique<Impl>()) {
+  tuneMallocForTorch();  // as the coreset job does (large freed tensors stay on the heap)
   models::PolicyModel model = models::PolicyModel::load(guide_path);
   DatasetCacheInfo info;
   Dataset data = loadDatasetCache(dataset_path, &info);

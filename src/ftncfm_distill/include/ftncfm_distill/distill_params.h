@@ -79,7 +79,10 @@ struct DistillParams {
   // Per-iteration work: a synthetic minibatch per task (cost independent of the ratio) and the
   // real side.
   int64_t synthetic_batch = 32;  // per task; all of a task's synthetic samples when it has fewer
-  RealSide real_side = RealSide::kWeighted;
+  // kSampled by default: on the benchmark set the weighted side over all N costs 0.64 s of the
+  // loop's 0.78 s per iteration (docs/distill.md, "Choosing the defaults"), which a 10-minute
+  // budget cannot hold; both agree in expectation.
+  RealSide real_side = RealSide::kSampled;
   int64_t real_batch = 256;  // per task, kSampled only
 
   SyntheticInit init = SyntheticInit::kRealByP;

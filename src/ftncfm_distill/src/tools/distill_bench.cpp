@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_distill/atomic_file.h"
 #include "ftncfm_distill/cf_loss.h"
 #include "ftncfm_distill/distiller.h"
@@ -208,7 +209,10 @@ std::string exact(double value) {
 nlohmann::json runPython(const Options& o, const std::string& script) {
   const auto output = std::filesystem::temp_directory_path() /
                       ("distill_bench_python_" + std::to_string(::getpid()) + ".json");
+  // The same heap settings as this process (tuneMallocForTorch), through glibc's environment.
   const std::string command =
+      "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold="
+      "17179869184 " +
       o.python + " " + script + " bench --real " + std::to_string(o.real) + " --synthetic " +
       std::to_string(o.synthetic) + " --ratio " + exact(o.ratio) + " --dim " +
       std::to_string(o.dim) + " --frequencies " + std::to_string(o.frequencies) + " --tasks " +
@@ -227,6 +231,7 @@ nlohmann::json runPython(const Options& o, const std::string& script) {
 
 int benchMain(const Options& o, const char* argv0) {
   at::set_num_threads(o.threads);
+  ftncfm::tuneMallocForTorch();  // as ftncfm_distill does
   at::Generator g = at::detail::createCPUGenerator(o.seed);
   std::vector<ftncfm::distill::RealTaskData> tasks;
   for (int64_t k = 0; k < o.tasks; ++k) {

@@ -45,7 +45,7 @@ options:
   --iterations N         NCFM iteration cap (default 1000)
   --frequencies K        NCFM frequencies per iteration (default 1024)
   --synthetic-batch N    NCFM synthetic minibatch per task (default 32)
-  --real-side SIDE       weighted (default) or sampled
+  --real-side SIDE       sampled (default: real_batch samples drawn by p) or weighted (all N)
   --plateau-window N     plateau rule window, 0 = off (default 100)
   --checkpoint PATH      NCFM checkpoint (resumed when it exists; PATH.taskK per task with
                          --independent-tasks true)
