@@ -265,7 +265,9 @@ int benchMain(const Options& o, const char* argv0) {
     at_ratio.ratio = r;
     ftncfm::distill::Distiller other(network, tasks, at_ratio);
     other.realFeatures(0);
-    by_ratio[exact(r)] = median(timeRuns([&] { other.step(); }, o.runs, o.warmup));
+    std::ostringstream key;  // "0.01", not 0.010000000000000000208
+    key << r;
+    by_ratio[key.str()] = median(timeRuns([&] { other.step(); }, o.runs, o.warmup));
   }
   ftncfm::distill::Distiller distiller(network, std::move(tasks), params);
   distiller.realFeatures(0);  // computed once, outside the timing
