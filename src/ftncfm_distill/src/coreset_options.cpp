@@ -30,6 +30,7 @@ const std::map<std::string, Setter>& setters() {
          if (seed < 0) throw std::invalid_argument("negative");
          s.params.seed = static_cast<uint64_t>(seed);
        }},
+      {"standardized_lr", [](auto& s, const auto& v) { s.params.standardized_lr = boolean(v); }},
       {"independent_tasks",
        [](auto& s, const auto& v) { s.params.independent_tasks = boolean(v); }},
       {"gamma", [](auto& s, const auto& v) { s.gamma = number(v); }},

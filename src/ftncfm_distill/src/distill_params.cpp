@@ -78,6 +78,7 @@ nlohmann::json toJson(const DistillParams& p) {
         {"frequencies", p.psi.frequencies},
         {"frequency_scale", p.psi.frequency_scale}}},
       {"synthetic_lr", p.synthetic_lr},
+      {"standardized_lr", p.standardized_lr},
       {"synthetic_beta1", p.synthetic_beta1},
       {"synthetic_beta2", p.synthetic_beta2},
       {"synthetic_weight_decay", p.synthetic_weight_decay},
@@ -178,6 +179,7 @@ DistillParams paramsFromJson(const std::string& text) {
     p.psi.frequencies = psi.at("frequencies").get<int64_t>();
     p.psi.frequency_scale = psi.at("frequency_scale").get<double>();
     p.synthetic_lr = j.at("synthetic_lr").get<double>();
+    p.standardized_lr = j.at("standardized_lr").get<bool>();
     p.synthetic_beta1 = j.at("synthetic_beta1").get<double>();
     p.synthetic_beta2 = j.at("synthetic_beta2").get<double>();
     p.synthetic_weight_decay = j.at("synthetic_weight_decay").get<double>();

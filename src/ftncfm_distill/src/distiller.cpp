@@ -113,6 +113,8 @@ struct Distiller::Impl {
   std::vector<at::Tensor> probabilities;      // per task, renormalized, on device
   std::vector<at::Tensor> probabilities_cpu;  // the same on the CPU (draws)
   std::vector<at::Tensor> real_features;      // per task, normalized [N, D] on device
+  // standardized_lr: per task the std of each state / action dimension over its real samples.
+  std::vector<at::Tensor> state_scales, action_scales;
   std::string fingerprint;
   std::unique_ptr<torch::optim::SGD> psi_optimizer;
   // The minibatch rows of each task and their gradients, between backward and step.
@@ -246,6 +248,8 @@ struct Distiller::Impl {
         if (part == 0) {  // pixels stay in [0, 1]
           part_options.clamp_min = 0.0;
           part_options.clamp_max = 1.0;
+        } else if (params.standardized_lr) {
+          part_options.lr_scale = part == 1 ? state_scales[k] : action_scales[k];
         }
         synthetic_optimizers[3 * k + part].step(batch.rows, *grads[part], part_options);
       }
@@ -429,6 +433,12 @@ Distiller::Distiller(FeatureNetwork& network, std::vector<RealTaskData> tasks, D
     s.synthetic.push_back(initializeSyntheticTask(
         task, s.budgets[k], s.params.init, s.params.init_noise_std,
         deriveSeed(s.params.seed, SeedStream::kInit, static_cast<uint64_t>(k)), s.params.device));
+    // Population std in double, as the Python reference computes it.
+    const auto spread = [&](const at::Tensor& values) {
+      return values.to(at::kCPU, at::kDouble).std(0, /*unbiased=*/false).to(s.device, at::kFloat);
+    };
+    s.state_scales.push_back(spread(task.states));
+    s.action_scales.push_back(spread(task.actions));
     s.synthetic_optimizers.emplace_back(s.synthetic.back().images);
     s.synthetic_optimizers.emplace_back(s.synthetic.back().states);
     s.synthetic_optimizers.emplace_back(s.synthetic.back().actions);

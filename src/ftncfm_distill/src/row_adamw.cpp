@@ -50,7 +50,14 @@ void RowAdamW::step(const at::Tensor& rows, const at::Tensor& grad,
   v.mul_(options.beta2).addcmul_(g, g, 1.0 - options.beta2);
   const at::Tensor denom = (v.sqrt() / as_rows(bias2_sqrt)).add_(options.eps);
   // torch's p.addcdiv_(m, denom, -step_size) evaluates p + (value * m) / denom per element.
-  p.addcdiv_(m * as_rows(step_size), denom);
+  if (options.lr_scale.defined()) {
+    if (options.lr_scale.sizes() != param_.sizes().slice(1)) {
+      throw std::invalid_argument("RowAdamW: lr_scale must have the shape of one row");
+    }
+    p.addcdiv_(m * as_rows(step_size) * options.lr_scale.to(param_.options()), denom);
+  } else {
+    p.addcdiv_(m * as_rows(step_size), denom);
+  }
   if (std::isfinite(options.clamp_min) || std::isfinite(options.clamp_max)) {
     p.clamp_(options.clamp_min, options.clamp_max);
   }

@@ -443,6 +443,37 @@ TEST(Distiller, BadInputsAreRejectedWithTheReason) {
   EXPECT_THROW(Distiller(network, {}, smallParams()), std::invalid_argument);
 }
 
+// standardized_lr: a state dimension whose real spread is 1000x smaller moves 1000x less, so it
+// stays inside the data (the benchmark's finger openings drifted 3-4x past the recorded range
+// with one raw-unit rate for every dimension).
+TEST(Distiller, StandardizedLrMovesEachDimensionInItsOwnUnits) {
+  ToyFeatures network(48, 4, 3, 2);
+  RealTaskData task = randomTask(0, 60, 1);
+  task.states.select(1, 2).mul_(1e-3);
+  task.actions.select(1, 1).mul_(1e-3);
+  const auto drift = [&](bool standardized) {
+    DistillParams params = smallParams();
+    params.standardized_lr = standardized;
+    params.max_iterations = 20;
+    Distiller distiller(network, {task}, params);
+    const at::Tensor states0 = distiller.synthetic()[0].states.detach().clone();
+    const at::Tensor actions0 = distiller.synthetic()[0].actions.detach().clone();
+    distiller.run();
+    return std::make_pair((distiller.synthetic()[0].states - states0).abs().amax(0),
+                          (distiller.synthetic()[0].actions - actions0).abs().amax(0));
+  };
+  const auto [states_std, actions_std] = drift(true);
+  const auto [states_raw, actions_raw] = drift(false);
+  // An AdamW step is at most about lr x scale: 20 steps of 0.05 x 1e-3 at most ~1e-3.
+  const double bound = 20 * 0.05 * 1e-3 * 1.5;
+  EXPECT_LT(states_std[2].item<double>(), bound);
+  EXPECT_LT(actions_std[1].item<double>(), bound);
+  EXPECT_GT(states_std[0].item<double>(), 10 * bound);  // the unit-spread dimensions do move
+  // Raw units: the small dimension moves like the others, far outside its spread.
+  EXPECT_GT(states_raw[2].item<double>(), 10 * bound);
+  EXPECT_GT(actions_raw[1].item<double>(), 10 * bound);
+}
+
 }  // namespace
 }  // namespace distill
 }  // namespace ftncfm

@@ -81,6 +81,29 @@ TEST(RowAdamW, ClampsTheUpdatedRowsAndRejectsBadShapes) {
                std::invalid_argument);
 }
 
+TEST(RowAdamW, LrScaleScalesEachElementsStep) {
+  at::Generator g = at::detail::createCPUGenerator(3);
+  const at::Tensor start = at::randn({4, 2}, g);
+  RowAdamW plain(start.clone());
+  RowAdamW scaled(start.clone());
+  const at::Tensor rows = at::arange(4, at::kLong);
+  RowAdamWOptions options;
+  options.lr = 0.1;
+  RowAdamWOptions with_scale = options;
+  with_scale.lr_scale = at::tensor({1.0f, 0.25f});
+  for (int step = 0; step < 3; ++step) {
+    const at::Tensor grad = at::randn({4, 2}, g);
+    plain.step(rows, grad, options);
+    scaled.step(rows, grad, with_scale);
+  }
+  const at::Tensor moved_plain = plain.param() - start;
+  const at::Tensor moved_scaled = scaled.param() - start;
+  EXPECT_TRUE(at::allclose(moved_scaled.select(1, 0), moved_plain.select(1, 0), 0, 1e-6));
+  EXPECT_TRUE(at::allclose(moved_scaled.select(1, 1), moved_plain.select(1, 1) * 0.25, 1e-5, 1e-6));
+  with_scale.lr_scale = at::ones({3});
+  EXPECT_THROW(scaled.step(rows, at::zeros({4, 2}), with_scale), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace distill
 }  // namespace ftncfm

@@ -19,6 +19,10 @@ struct RowAdamWOptions {
   double beta2 = 0.999;
   double eps = 1e-8;
   double weight_decay = 0.0;
+  // Optional per-element factor of the step, shaped like one row (e.g. [S]): the step of element
+  // j is lr * lr_scale[j] * ... (a state dimension moves in units of its own spread). Undefined:
+  // 1 everywhere. Weight decay keeps the plain lr.
+  at::Tensor lr_scale;
   // After the step the updated rows are clamped to [clamp_min, clamp_max] (pixels: [0, 1]).
   double clamp_min = -std::numeric_limits<double>::infinity();
   double clamp_max = std::numeric_limits<double>::infinity();

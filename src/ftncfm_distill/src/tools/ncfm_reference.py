@@ -188,7 +188,7 @@ class RowAdamW:
         self.steps = [0] * param.shape[0]
 
     @torch.no_grad()
-    def step(self, rows, grad, lr, beta1, beta2, weight_decay, eps=1e-8):
+    def step(self, rows, grad, lr, beta1, beta2, weight_decay, eps=1e-8, lr_scale=None):
         step_size, bias2_sqrt = [], []
         for r in rows.tolist():
             self.steps[r] += 1
@@ -206,7 +206,10 @@ class RowAdamW:
         m.mul_(beta1).add_(grad, alpha=1 - beta1)
         v.mul_(beta2).addcmul_(grad, grad, value=1 - beta2)
         denom = (v.sqrt() / as_rows(bias2_sqrt)).add_(eps)
-        p.addcdiv_(m * as_rows(step_size), denom)
+        if lr_scale is None:
+            p.addcdiv_(m * as_rows(step_size), denom)
+        else:
+            p.addcdiv_(m * as_rows(step_size) * lr_scale.to(self.param.dtype), denom)
         self.param[rows] = p
         self.exp_avg[rows] = m
         self.exp_avg_sq[rows] = v
@@ -235,6 +238,10 @@ class StateFeatureLoop:
                              derive_seed(params["seed"], STREAM_PSI_INIT, 0))
         self.psi.train()
         self.synthetic_optimizers = [RowAdamW(s) for s in self.synthetic]
+        # standardized_lr: each state dimension steps in units of its spread over the real task
+        # (population std in double, then float32).
+        self.lr_scales = [s.double().std(0, unbiased=False).float() if params.get("standardized_lr")
+                          else None for s in real_states]
         self.psi_optimizer = torch.optim.SGD(
             self.psi.parameters(), lr=params["psi_lr"], momentum=params["psi_momentum"],
             weight_decay=params["psi_weight_decay"])
@@ -273,9 +280,11 @@ class StateFeatureLoop:
             total += loss.item()
             batches.append((rows, synthetic.grad))
         frequencies.backward(-t.grad)
-        for optimizer, (rows, grad) in zip(self.synthetic_optimizers, batches):
+        for optimizer, (rows, grad), scale in zip(self.synthetic_optimizers, batches,
+                                                  self.lr_scales):
             optimizer.step(rows, grad, synthetic_lr, params["synthetic_beta1"],
-                           params["synthetic_beta2"], params["synthetic_weight_decay"])
+                           params["synthetic_beta2"], params["synthetic_weight_decay"],
+                           lr_scale=scale)
         self.psi_optimizer.step()
         self.psi_optimizer.zero_grad(set_to_none=True)
         self.iteration += 1
@@ -358,7 +367,7 @@ def command_bench(args):
         "real_batch": args.real_batch, "init": "real_by_p",
         "loss": {"alpha": 0.5, "beta": 0.5, "phase_clamp": 1e-12},
         "psi": {"norm": args.psi_norm, "frequencies": args.frequencies, "frequency_scale": 1.0},
-        "synthetic_lr": 0.01, "synthetic_beta1": 0.9, "synthetic_beta2": 0.999,
+        "synthetic_lr": 0.01, "standardized_lr": True, "synthetic_beta1": 0.9, "synthetic_beta2": 0.999,
         "synthetic_weight_decay": 0.0,
         "synthetic_schedule": {"kind": "cosine", "min_lr_fraction": 0.1, "step_size": 500,
                                "gamma": 0.5},
