@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "ftncfm_core/malloc_tuning.h"
+#include "ftncfm_core/subprocess.h"
 #include "ftncfm_distill/atomic_file.h"
 #include "ftncfm_distill/cf_loss.h"
 #include "ftncfm_distill/distiller.h"
@@ -209,19 +210,45 @@ std::string exact(double value) {
 nlohmann::json runPython(const Options& o, const std::string& script) {
   const auto output = std::filesystem::temp_directory_path() /
                       ("distill_bench_python_" + std::to_string(::getpid()) + ".json");
-  // The same heap settings as this process (tuneMallocForTorch), through glibc's environment.
-  const std::string command =
-      "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold="
-      "17179869184 " +
-      o.python + " " + script + " bench --real " + std::to_string(o.real) + " --synthetic " +
-      std::to_string(o.synthetic) + " --ratio " + exact(o.ratio) + " --dim " +
-      std::to_string(o.dim) + " --frequencies " + std::to_string(o.frequencies) + " --tasks " +
-      std::to_string(o.tasks) + " --threads " + std::to_string(o.threads) + " --runs " +
-      std::to_string(o.runs) + " --warmup " + std::to_string(o.warmup) + " --real-side " +
-      o.real_side + " --real-batch " + std::to_string(o.real_batch) + " --psi-norm " + o.psi_norm +
-      " --seed " + std::to_string(o.seed) + " --output " + output.string();
-  if (std::system(command.c_str()) != 0) {
-    throw std::runtime_error("the Python reference failed: " + command);
+  // The same heap settings as this process (tuneMallocForTorch), through glibc's environment;
+  // the arguments go to Python as they are (no shell).
+  const std::vector<std::string> command = {o.python,
+                                            script,
+                                            "bench",
+                                            "--real",
+                                            std::to_string(o.real),
+                                            "--synthetic",
+                                            std::to_string(o.synthetic),
+                                            "--ratio",
+                                            exact(o.ratio),
+                                            "--dim",
+                                            std::to_string(o.dim),
+                                            "--frequencies",
+                                            std::to_string(o.frequencies),
+                                            "--tasks",
+                                            std::to_string(o.tasks),
+                                            "--threads",
+                                            std::to_string(o.threads),
+                                            "--runs",
+                                            std::to_string(o.runs),
+                                            "--warmup",
+                                            std::to_string(o.warmup),
+                                            "--real-side",
+                                            o.real_side,
+                                            "--real-batch",
+                                            std::to_string(o.real_batch),
+                                            "--psi-norm",
+                                            o.psi_norm,
+                                            "--seed",
+                                            std::to_string(o.seed),
+                                            "--output",
+                                            output.string()};
+  const ftncfm::ProcessResult run = ftncfm::runProcess(
+      command, {"GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold="
+                "17179869184"});
+  if (run.exit_code != 0) {
+    throw std::runtime_error("the Python reference " + script + " failed (exit " +
+                             std::to_string(run.exit_code) + ")");
   }
   std::ifstream stream(output);
   nlohmann::json result = nlohmann::json::parse(stream);

@@ -25,6 +25,7 @@
 
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_core/malloc_tuning.h"
+#include "ftncfm_core/subprocess.h"
 #include "ftncfm_influence/base_influence.h"
 #include "ftncfm_influence/influence_scores.h"
 #include "ftncfm_influence/policy_problem.h"
@@ -206,15 +207,12 @@ int main(int argc, char** argv) {
       meta << "{\"threads\": " << threads << ", \"repeats\": " << repeats
            << ", \"chunk_size\": " << scoring.chunk_size << "}\n";
     }
-    const std::string command =
-        "/usr/bin/python3 '" + python_dir + "/influence_bench.py' '" + work_dir + "' 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) throw std::runtime_error("influence_bench: cannot run " + command);
-    std::string python_output;
-    char buffer[512];
-    while (fgets(buffer, sizeof buffer, pipe)) python_output += buffer;
-    if (pclose(pipe) != 0) {
-      throw std::runtime_error("influence_bench: " + command + " failed:\n" + python_output);
+    const std::string script = python_dir + "/influence_bench.py";
+    const ftncfm::ProcessResult run =
+        ftncfm::runProcess({"/usr/bin/python3", script, work_dir}, {}, /*capture_output=*/true);
+    const std::string& python_output = run.output;
+    if (run.exit_code != 0) {
+      throw std::runtime_error("influence_bench: " + script + " failed:\n" + python_output);
     }
     std::cout << python_output;
     json python;
