@@ -125,11 +125,21 @@ if(CATKIN_ENABLE_TESTING)
                         gtest_main)
   catkin_add_gtest(test_distill_cli test/test_distill_cli.cpp)
   target_link_libraries(test_distill_cli ftncfm_coreset nlohmann_json::nlohmann_json gtest_main)
+  # The other packages' commands: their targets under catkin_make (one CMake tree), their
+  # programs in those packages' devel spaces under catkin build (a tree per package).
+  set(other_commands ftncfm_ingest_cli ftncfm_train)
+  if(TARGET ftncfm_ingest_cli AND TARGET ftncfm_train)
+    set(ingest_cli "$<TARGET_FILE:ftncfm_ingest_cli>")
+    set(train_cli "$<TARGET_FILE:ftncfm_train>")
+  else()
+    set(ingest_cli "${ftncfm_ingest_DIR}/../../../lib/ftncfm_ingest/ftncfm_ingest")
+    set(train_cli "${ftncfm_models_DIR}/../../../lib/ftncfm_models/ftncfm_train")
+    set(other_commands)
+  endif()
   target_compile_definitions(test_distill_cli PRIVATE
                              DISTILL_CLI="$<TARGET_FILE:ftncfm_distill_cli>"
-                             INGEST_CLI="$<TARGET_FILE:ftncfm_ingest_cli>"
-                             TRAIN_CLI="$<TARGET_FILE:ftncfm_train>")
-  add_dependencies(test_distill_cli ftncfm_distill_cli ftncfm_ingest_cli ftncfm_train)
+                             INGEST_CLI="${ingest_cli}" TRAIN_CLI="${train_cli}")
+  add_dependencies(test_distill_cli ftncfm_distill_cli ${other_commands})
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_distill_node test/distill_node.test test/test_distill_node.cpp)
