@@ -212,7 +212,27 @@ TEST_F(DistillNodeTest, BadGoalsAreAbortedWithTheReason) {
   EXPECT_FALSE(fs::exists(dir_->file("bad")));  // nothing written for a refused goal
 }
 
+// Distill workers need independent tasks: a node configured with one and not the other refuses to
+// start, naming both, before any goal.
+TEST_F(DistillNodeTest, WorkersWithoutIndependentTasksAreRefusedAtStart) {
+  ros::NodeHandle nh("~bad_workers");
+  nh.setParam("distill_workers", true);
+  nh.setParam("independent_tasks", false);
+  try {
+    DistillNodeParams::loadFromROS(nh);
+    FAIL() << "distill_workers without independent_tasks was accepted";
+  } catch (const std::invalid_argument& error) {
+    const std::string why = error.what();
+    EXPECT_NE(why.find("distill_workers"), std::string::npos) << why;
+    EXPECT_NE(why.find("needs independent_tasks: true"), std::string::npos) << why;
+  }
+  nh.setParam("independent_tasks", true);
+  EXPECT_TRUE(DistillNodeParams::loadFromROS(nh).distill_workers);
+}
+
 }  // namespace
 }  // namespace ftncfm::distill
 
-int main(int argc, char** argv) { return ftncfm::test::runNodeTests(argc, argv, "test_distill_node"); }
+int main(int argc, char** argv) {
+  return ftncfm::test::runNodeTests(argc, argv, "test_distill_node");
+}
