@@ -34,7 +34,19 @@ for bench in $BENCHES; do
       log "distill_bench -> $results/distill_bench.json"
       "$bin/ftncfm_distill/distill_bench" --tasks 9 --real 5518 --dim 68 --frequencies 1024 \
         --synthetic 32 --ratio 0.05 --ratios 0.01,0.10 --real-side sampled --real-batch 256 \
-        --threads 1 --runs 7 --out "$results/distill_bench.json" >/dev/null ;;
+        --threads 1 --runs 7 --out "$results/distill_bench.json" >/dev/null
+      # What produced it (the bench knows its sizes, not the source tree's commit).
+      /usr/bin/python3 - "$results/distill_bench.json" "$(git -C "$root" rev-parse HEAD)" <<'PY'
+import json, sys
+path, commit = sys.argv[1:]
+result = json.load(open(path))
+result["commit"] = commit
+result["command"] = "BENCHES=distill make bench"
+json.dump(result, open(path + ".tmp", "w"), indent=2)
+import os
+os.replace(path + ".tmp", path)
+PY
+      ;;
     *)
       echo "bench.sh: unknown benchmark '$bench' (sim, train, ingest, influence, distill)" >&2
       exit 2 ;;
