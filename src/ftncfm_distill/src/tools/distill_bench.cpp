@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/load_average.h"
 #include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_core/subprocess.h"
 #include "ftncfm_distill/atomic_file.h"
@@ -259,6 +260,7 @@ nlohmann::json runPython(const Options& o, const std::string& script) {
 int benchMain(const Options& o, const char* argv0) {
   at::set_num_threads(o.threads);
   ftncfm::tuneMallocForTorch();  // as ftncfm_distill does
+  const double load_at_start = ftncfm::loadAverage1Min();
   at::Generator g = at::detail::createCPUGenerator(o.seed);
   std::vector<ftncfm::distill::RealTaskData> tasks;
   for (int64_t k = 0; k < o.tasks; ++k) {
@@ -324,6 +326,8 @@ int benchMain(const Options& o, const char* argv0) {
       {"loss_seconds", median(loss)},
       {"loss_psi_seconds", median(loss_psi)},
       {"peak_rss_mb", rss},
+      {"load_average_1min_at_start", load_at_start},
+      {"load_average_1min_at_end", ftncfm::loadAverage1Min()},
       {"sizes",
        {{"real", o.real},
         {"synthetic", o.synthetic},

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/load_average.h"
 #include "ftncfm_core/toy_dataset.h"
 #include "ftncfm_models/training.h"
 
@@ -54,8 +55,7 @@ int main(int argc, char** argv) {
   }
 
   // Other processes on the machine distort the figure: record how busy it was.
-  double load[1] = {-1.0};
-  if (getloadavg(load, 1) != 1) load[0] = -1.0;
+  const double load_at_start = ftncfm::loadAverage1Min();
   ftncfm::ToyDatasetOptions data_options;
   data_options.image_size = 64;
   data_options.episodes = 64;
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
       {"samples_per_second_median", median},
       {"seconds_per_step_median", batch / median},
       {"environment",
-       {{"load_average_1min_at_start", load[0]},
+       {{"load_average_1min_at_start", load_at_start},
         {"malloc_tuned_by_train", config.tune_malloc},
         {"OMP_WAIT_POLICY", environment("OMP_WAIT_POLICY")},
         {"GLIBC_TUNABLES", environment("GLIBC_TUNABLES")}}}};

@@ -4,16 +4,17 @@
 //     writing the bag (raw images, no compression), cycling over the tasks.
 //   expert_episodes_per_second: the same rollouts without writing a bag.
 // Median of several runs. Usage: sim_bench [--out docs/results/sim_bench.json] [--runs 5]
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "ftncfm_core/load_average.h"
 #include "ftncfm_sim/demo_recorder.h"
 #include "ftncfm_sim/evaluation.h"
 #include "ftncfm_sim/expert_policy.h"
@@ -85,10 +86,8 @@ int main(int argc, char** argv) {
                 << " recorded episodes/s, " << expert_eps.back() << " expert episodes/s\n";
     }
     // The machine is shared: record how busy it was, so a figure can be judged.
-    double load[1] = {-1.0};
-    getloadavg(load, 1);
     nlohmann::json j = {{"resolution", {render.width, render.height}},
-                        {"load_average_1min_at_end", load[0]},
+                        {"load_average_1min_at_end", ftncfm::loadAverage1Min()},
                         {"frames_per_second", median(fps)},
                         {"episodes_per_second", median(eps)},
                         {"expert_episodes_per_second", median(expert_eps)},
