@@ -34,7 +34,7 @@ for bench in $BENCHES; do
       log "distill_bench -> $results/distill_bench.json"
       "$bin/ftncfm_distill/distill_bench" --tasks 9 --real 5518 --dim 68 --frequencies 1024 \
         --synthetic 32 --ratio 0.05 --ratios 0.01,0.10 --real-side sampled --real-batch 256 \
-        --threads 1 --runs 7 --out "$results/distill_bench.json" >/dev/null
+        --threads 1 --runs 25 --warmup 5 --out "$results/distill_bench.json" >/dev/null
       # What produced it (the bench knows its sizes, not the source tree's commit).
       /usr/bin/python3 - "$results/distill_bench.json" "$(git -C "$root" rev-parse HEAD)" <<'PY'
 import json, sys
