@@ -11,10 +11,6 @@ namespace ftncfm {
 namespace distill {
 namespace {
 
-double monotonicSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 int64_t elementCount(const std::vector<int64_t>& shape) {
   int64_t count = 1;
   for (int64_t size : shape) {

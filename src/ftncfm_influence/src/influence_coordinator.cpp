@@ -23,10 +23,6 @@ namespace ftncfm::influence {
 using models::setTorchThreads;
 namespace {
 
-double monotonicSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 using ftncfm_ros::getPositiveParam;
 
 int64_t positiveInt(const ros::NodeHandle& nh, const std::string& name, int64_t fallback) {

@@ -3,6 +3,7 @@
 // seconds on any monotonic clock), so the fault handling is tested without nodes.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -11,6 +12,11 @@
 #include <vector>
 
 namespace ftncfm {
+
+// Seconds on the monotonic clock: the time base the scheduler's callers pass in.
+inline double monotonicSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 class ShardScheduler {
  public:
