@@ -101,6 +101,17 @@ void checkIndices(const std::vector<size_t>& indices, size_t n, const char* what
   }
 }
 
+void writeSceneState(const SceneState& state, PayloadSink& out) {
+  out.integer(static_cast<uint32_t>(state.objects.size()));
+  for (const ObjectPose& o : state.objects) {
+    out.str(o.name);
+    for (double v : o.pos) out.f64(v);
+    for (double v : o.quat) out.f64(v);
+  }
+  out.integer(static_cast<uint32_t>(state.joint_positions.size()));
+  for (double v : state.joint_positions) out.f64(v);
+}
+
 void writePayload(const Dataset& d, PayloadSink& out) {
   checkIndices(d.train_indices, d.samples.size(), "train");
   checkIndices(d.validation_indices, d.samples.size(), "validation");
@@ -134,6 +145,7 @@ void writePayload(const Dataset& d, PayloadSink& out) {
     out.floats(s.obs.state);
     out.floats(s.action);
     out.integer(static_cast<uint8_t>(s.rebuildable ? 1 : 0));
+    writeSceneState(s.scene_state, out);
   }
 }
 
@@ -310,6 +322,17 @@ Dataset readPayload(PayloadReader& in) {
     s.obs.state = in.floats("sample state");
     s.action = in.floats("sample action");
     s.rebuildable = in.integer<uint8_t>("sample rebuildable flag") != 0;
+    const auto num_objects =
+        in.count(in.integer<uint32_t>("scene object count"), 4 + 7 * 8, "scene objects");
+    s.scene_state.objects.resize(num_objects);
+    for (ObjectPose& o : s.scene_state.objects) {
+      o.name = in.str("scene object name");
+      for (double& v : o.pos) v = in.f64("scene object position");
+      for (double& v : o.quat) v = in.f64("scene object orientation");
+    }
+    const auto num_joints = in.count(in.integer<uint32_t>("scene joint count"), 8, "scene joints");
+    s.scene_state.joint_positions.resize(num_joints);
+    for (double& v : s.scene_state.joint_positions) v = in.f64("scene joint position");
   }
   if (in.remaining() != 0) in.malformed("the end of the payload (bytes left over)");
   return d;

@@ -15,7 +15,9 @@ namespace ftncfm {
 
 // 2: the checksum uses FNV-1a's standard offset basis (version 1 used the legacy one), so every
 // data set id changed; version-1 caches are refused and re-ingested.
-constexpr uint32_t kDatasetCacheVersion = 2;
+// 3: each sample carries its SceneState (object poses from /tf, joint positions), so stage 2
+// rebuilds any step from the cache alone; version-2 caches are refused and re-ingested.
+constexpr uint32_t kDatasetCacheVersion = 3;
 
 // What the fixed-size prefix of a cache file says; read without loading the samples.
 struct DatasetCacheInfo {

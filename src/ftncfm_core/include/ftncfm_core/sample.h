@@ -2,6 +2,7 @@
 // Data).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -43,6 +44,23 @@ struct Observation {
   std::vector<float> state;  // proprioceptive state S (joint positions, gripper)
 };
 
+// A rigid body's pose in the world frame, as recorded on /tf.
+struct ObjectPose {
+  std::string name;                          // the /tf child frame (the object's name)
+  std::array<double, 3> pos{{0, 0, 0}};      // metres
+  std::array<double, 4> quat{{1, 0, 0, 0}};  // w, x, y, z
+};
+
+// The scene as it was at a sample's step, so a simulator can rebuild that step from the data set
+// alone (stage 2): every object's pose looked up in the recorded /tf at the sample's stamp, and
+// the robot's joint positions in double precision (Observation::state holds them as float).
+// Empty for samples whose bag has no /tf.
+struct SceneState {
+  std::vector<ObjectPose> objects;
+  std::vector<double> joint_positions;  // in Dataset::state_names order
+  bool empty() const { return objects.empty() && joint_positions.empty(); }
+};
+
 // One demonstration step.
 struct Sample {
   SampleId id;
@@ -50,6 +68,7 @@ struct Sample {
   Observation obs;
   std::vector<float> action;  // commanded action A at this step
   bool rebuildable = false;   // the episode's scene spec is known, so the simulator can rebuild it
+  SceneState scene_state;     // object poses and joints at this step (empty if not recorded)
 };
 
 }  // namespace ftncfm
