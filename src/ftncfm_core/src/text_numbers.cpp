@@ -28,4 +28,10 @@ long long parseInteger(const std::string& text) {
   return value;
 }
 
+bool parseBoolean(const std::string& text) {
+  if (text == "true" || text == "1") return true;
+  if (text == "false" || text == "0") return false;
+  throw std::invalid_argument("expected true or false, got '" + text + "'");
+}
+
 }  // namespace ftncfm

@@ -14,11 +14,7 @@ using Setter = std::function<void(CoresetJobSpec&, const std::string&)>;
 
 double number(const std::string& text) { return parseNumber(text); }
 long long integer(const std::string& text) { return parseInteger(text); }
-bool boolean(const std::string& text) {
-  if (text == "true" || text == "1") return true;
-  if (text == "false" || text == "0") return false;
-  throw std::invalid_argument("expected true or false, got '" + text + "'");
-}
+bool boolean(const std::string& text) { return parseBoolean(text); }
 
 const std::map<std::string, Setter>& setters() {
   static const std::map<std::string, Setter> table = {

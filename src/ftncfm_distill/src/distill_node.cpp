@@ -68,7 +68,7 @@ CoresetJobSpec distillJobSpec(const ftncfm_msgs::DistillGoal& goal,
 DistillNode::DistillNode(ros::NodeHandle& private_nh, DistillNodeParams params)
     : params_(std::move(params)),
       progress_pub_(private_nh.advertise<ftncfm_msgs::DistillProgress>("distill_progress", 100)),
-      records_sub_(private_nh.subscribe("influence_records", 1, &DistillNode::onRecords, this)),
+      records_(private_nh, "influence_records"),
       server_(private_nh, "distill",
               [this](const auto& goal, const auto& progress, const auto& cancel) {
                 return run(goal, progress, cancel);
@@ -81,34 +81,18 @@ DistillNode::DistillNode(ros::NodeHandle& private_nh, DistillNodeParams params)
                             : "waiting for a Distill goal");
 }
 
-void DistillNode::onRecords(const ftncfm_msgs::InfluenceRecordArray::ConstPtr& records) {
-  {
-    std::lock_guard<std::mutex> lock(records_mutex_);
-    records_ = records;
-  }
-  records_arrived_.notify_all();
-  ROS_INFO_STREAM("distill_node: " << records->records.size() << " influence records of data set "
-                                   << records->dataset_id << " from " << records_sub_.getTopic());
-}
-
 void DistillNode::writeTopicWeights(const std::string& path, const CancelToken& cancel) {
   ftncfm_msgs::InfluenceRecordArray::ConstPtr records;
-  {
-    std::unique_lock<std::mutex> lock(records_mutex_);
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::duration<double>(params_.weights_topic_timeout);
-    // Woken by a message; polled for cancel.
-    while (!records_ && !cancel.cancelled() && std::chrono::steady_clock::now() < deadline) {
-      records_arrived_.wait_for(lock, std::chrono::milliseconds(100));
-    }
-    records = records_;
+  try {
+    records = records_.wait(params_.weights_topic_timeout, cancel);
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::runtime_error& err) {
+    throw std::runtime_error(std::string("use_weights_topic: ") + err.what() +
+                             " (expected an InfluenceRecordArray)");
   }
-  if (cancel.cancelled()) throw Cancelled();
-  if (!records) {
-    throw std::runtime_error("use_weights_topic: no InfluenceRecordArray arrived on " +
-                             records_sub_.getTopic() + " within " +
-                             std::to_string(params_.weights_topic_timeout) + " s");
-  }
+  ROS_INFO_STREAM("distill_node: " << records->records.size() << " influence records of data set "
+                                   << records->dataset_id << " from " << records_.topic());
   influence::writeInfluenceResults(influence::resultsFromRos(*records), path);
 }
 

@@ -9,5 +9,7 @@ namespace ftncfm {
 
 double parseNumber(const std::string& text);
 long long parseInteger(const std::string& text);
+// "true"/"1" or "false"/"0"; throws std::invalid_argument("expected true or false, got '...'").
+bool parseBoolean(const std::string& text);
 
 }  // namespace ftncfm

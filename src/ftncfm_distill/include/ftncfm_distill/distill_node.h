@@ -12,14 +12,13 @@
 #include <ftncfm_msgs/InfluenceRecordArray.h>
 #include <ros/ros.h>
 
-#include <condition_variable>
 #include <memory>
-#include <mutex>
 #include <string>
 
 #include "ftncfm_distill/coreset_job.h"
 #include "ftncfm_distill/distill_task_coordinator.h"
 #include "ftncfm_ros/job_action_server.h"
+#include "ftncfm_ros/latest_message.h"
 
 namespace ftncfm {
 namespace distill {
@@ -54,17 +53,13 @@ class DistillNode {
  private:
   ftncfm_msgs::DistillResult run(const ftncfm_msgs::DistillGoal& goal, const ProgressSink& progress,
                                  const CancelToken& cancel);
-  void onRecords(const ftncfm_msgs::InfluenceRecordArray::ConstPtr& records);
   // Writes the latest records as an influence results file at `path`, waiting up to
   // weights_topic_timeout for the first; throws when none came.
   void writeTopicWeights(const std::string& path, const CancelToken& cancel);
 
   DistillNodeParams params_;
   ros::Publisher progress_pub_;
-  ros::Subscriber records_sub_;
-  std::mutex records_mutex_;
-  std::condition_variable records_arrived_;
-  ftncfm_msgs::InfluenceRecordArray::ConstPtr records_;
+  ftncfm_ros::LatestMessage<ftncfm_msgs::InfluenceRecordArray> records_;
   std::unique_ptr<DistillTaskCoordinator> coordinator_;  // distill_workers only
   ftncfm_ros::JobActionServer<ftncfm_msgs::DistillAction> server_;
 };
