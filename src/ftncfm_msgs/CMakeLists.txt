@@ -11,7 +11,7 @@ add_service_files(FILES RenderCounterexample.srv ListTasks.srv
   RequestShard.srv SubmitShard.srv FetchBlob.srv GetFeatureChunk.srv
   RequestDistillTask.srv SubmitDistillTask.srv)
 add_action_files(FILES ScoreInfluence.action Distill.action RecordDemos.action
-  TrainPolicy.action ComputeFeatures.action)
+  TrainPolicy.action ComputeFeatures.action RefineWeights.action)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs actionlib_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs sensor_msgs actionlib_msgs)

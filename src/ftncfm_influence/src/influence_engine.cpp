@@ -2,6 +2,7 @@
 
 #include <ATen/ATen.h>
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -45,6 +46,40 @@ LissaParams withSeed(LissaParams p, uint64_t seed) {
   return p;
 }
 
+at::Tensor directionTensor(const std::vector<float>& values, size_t parameters, at::ScalarType dtype,
+                           const char* what) {
+  if (values.size() != parameters) {
+    throw std::invalid_argument(std::string(what) + " has " + std::to_string(values.size()) +
+                                " entries, the model has " + std::to_string(parameters) +
+                                " parameters");
+  }
+  auto direction = at::empty({static_cast<int64_t>(values.size())}, at::kFloat);
+  std::memcpy(direction.data_ptr<float>(), values.data(), values.size() * sizeof(float));
+  return direction.to(dtype);
+}
+
+// Chunked directional derivatives over the positions of a list (the layout score() documents).
+std::vector<double> chunkedDerivatives(const RegressionProblem& problem, const at::Tensor& direction,
+                                       const std::vector<int64_t>& indices, uint32_t chunk_size,
+                                       const InfluenceEngine::ChunkCallback& after_chunk) {
+  if (chunk_size == 0) throw std::invalid_argument("chunk_size must be positive");
+  std::vector<double> scores;
+  scores.reserve(indices.size());
+  const size_t chunks = (indices.size() + chunk_size - 1) / chunk_size;
+  influence::ScoringOptions options;
+  options.chunk_size = chunk_size;
+  for (size_t c = 0; c < chunks; ++c) {
+    const size_t begin = c * chunk_size;
+    const size_t end = std::min(indices.size(), begin + chunk_size);
+    const std::vector<int64_t> chunk(indices.begin() + static_cast<std::ptrdiff_t>(begin),
+                                     indices.begin() + static_cast<std::ptrdiff_t>(end));
+    const auto part = influence::directionalDerivatives(problem, direction, chunk, options);
+    scores.insert(scores.end(), part.begin(), part.end());
+    if (after_chunk) after_chunk(c + 1, chunks);
+  }
+  return scores;
+}
+
 }  // namespace
 
 TaskSolution InfluenceEngine::solveTask(const std::string& task,
@@ -76,32 +111,39 @@ TaskSolution InfluenceEngine::solveTask(const std::string& task,
 std::vector<double> InfluenceEngine::score(const std::vector<uint32_t>& samples,
                                            const std::vector<float>& s_val, uint32_t chunk_size,
                                            const ChunkCallback& after_chunk) const {
-  if (chunk_size == 0) throw std::invalid_argument("chunk_size must be positive");
-  if (s_val.size() != parameterCount()) {
-    throw std::invalid_argument("s_val has " + std::to_string(s_val.size()) +
-                                " entries, the model has " + std::to_string(parameterCount()) +
-                                " parameters");
-  }
-  const auto dtype = impl_->problem.params.front().scalar_type();
-  auto direction = at::empty({static_cast<int64_t>(s_val.size())}, at::kFloat);
-  std::memcpy(direction.data_ptr<float>(), s_val.data(), s_val.size() * sizeof(float));
-  direction = direction.to(dtype);
+  const auto direction = directionTensor(s_val, parameterCount(),
+                                         impl_->problem.params.front().scalar_type(), "s_val");
+  const std::vector<int64_t> indices(samples.begin(), samples.end());
+  return chunkedDerivatives(impl_->problem, direction, indices, chunk_size, after_chunk);
+}
 
-  std::vector<double> scores;
-  scores.reserve(samples.size());
-  const size_t chunks = (samples.size() + chunk_size - 1) / chunk_size;
-  influence::ScoringOptions options;
-  options.chunk_size = chunk_size;
-  for (size_t c = 0; c < chunks; ++c) {
-    const size_t begin = c * chunk_size;
-    const size_t end = std::min(samples.size(), begin + chunk_size);
-    const std::vector<int64_t> chunk(samples.begin() + static_cast<std::ptrdiff_t>(begin),
-                                     samples.begin() + static_cast<std::ptrdiff_t>(end));
-    const auto part = influence::directionalDerivatives(impl_->problem, direction, chunk, options);
-    scores.insert(scores.end(), part.begin(), part.end());
-    if (after_chunk) after_chunk(c + 1, chunks);
+std::vector<float> InfluenceEngine::meanGradient(const std::vector<size_t>& samples) const {
+  if (samples.empty()) throw std::invalid_argument("meanGradient needs at least one sample");
+  for (size_t i : samples) {
+    if (i >= impl_->dataset.samples.size()) {
+      throw std::invalid_argument("sample index " + std::to_string(i) + " is out of range (" +
+                                  std::to_string(impl_->dataset.samples.size()) + " samples)");
+    }
   }
-  return scores;
+  const std::vector<int64_t> indices(samples.begin(), samples.end());
+  const auto g = influence::meanLossGradient(impl_->problem, indices).to(at::kFloat).contiguous();
+  return std::vector<float>(g.data_ptr<float>(), g.data_ptr<float>() + g.numel());
+}
+
+std::vector<double> InfluenceEngine::scoreSamples(const std::vector<Sample>& samples,
+                                                  const std::vector<float>& direction,
+                                                  uint32_t chunk_size) const {
+  const auto d = directionTensor(direction, parameterCount(),
+                                 impl_->problem.params.front().scalar_type(), "direction");
+  Dataset extra;
+  extra.samples = samples;
+  extra.state_names = impl_->dataset.state_names;
+  extra.action_names = impl_->dataset.action_names;
+  extra.control_rate_hz = impl_->dataset.control_rate_hz;
+  const auto problem = makePolicyProblem(impl_->model, extra);
+  std::vector<int64_t> indices(samples.size());
+  for (size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<int64_t>(i);
+  return chunkedDerivatives(problem, d, indices, chunk_size, {});
 }
 
 }  // namespace ftncfm::influence

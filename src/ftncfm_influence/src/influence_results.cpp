@@ -40,6 +40,41 @@ LissaParams lissaFromJson(const json& j) {
   return s;
 }
 
+json toJson(const ContrastSummary& c) {
+  return {{"beta", c.beta},
+          {"normalize_delta", c.normalize_delta},
+          {"sigma", c.sigma},
+          {"gamma", c.gamma},
+          {"counterexamples_per_elite", c.counterexamples_per_elite},
+          {"templates", c.templates},
+          {"elites", c.elites},
+          {"scene_counterexamples", c.scene_counterexamples},
+          {"language_counterexamples", c.language_counterexamples},
+          {"unrefined_elites", c.unrefined_elites},
+          {"fraction_original_more_helpful", c.fraction_original_more_helpful},
+          {"seed", c.seed},
+          {"seconds", c.seconds}};
+}
+
+ContrastSummary contrastFromJson(const json& j) {
+  ContrastSummary c;
+  c.refined = true;
+  c.beta = j.at("beta");
+  c.normalize_delta = j.at("normalize_delta");
+  c.sigma = j.at("sigma");
+  c.gamma = j.at("gamma");
+  c.counterexamples_per_elite = j.at("counterexamples_per_elite");
+  c.templates = j.at("templates").get<std::vector<std::string>>();
+  c.elites = j.at("elites");
+  c.scene_counterexamples = j.at("scene_counterexamples");
+  c.language_counterexamples = j.at("language_counterexamples");
+  c.unrefined_elites = j.at("unrefined_elites");
+  c.fraction_original_more_helpful = j.at("fraction_original_more_helpful");
+  c.seed = j.at("seed");
+  c.seconds = j.at("seconds");
+  return c;
+}
+
 }  // namespace
 
 void writeInfluenceResults(const InfluenceResults& r, const std::string& path) {
@@ -64,7 +99,9 @@ void writeInfluenceResults(const InfluenceResults& r, const std::string& path) {
                        {"elite", row.elite},
                        {"score_i", row.score_i},
                        {"score_contrast", row.score_contrast},
+                       {"delta", row.delta},
                        {"counterexample_template", row.counterexample_template},
+                       {"counterexample_description", row.counterexample_description},
                        {"refined_weight", row.refined_weight},
                        {"sampling_probability", row.sampling_probability},
                        {"worker_id", row.worker_id}});
@@ -78,7 +115,7 @@ void writeInfluenceResults(const InfluenceResults& r, const std::string& path) {
                       {"attempts", s.attempts},
                       {"scored_by", s.scored_by}});
   }
-  const json doc = {{"format", "ftncfm_influence_results"},
+  json doc = {{"format", "ftncfm_influence_results"},
                     {"version", 1},
                     {"dataset_id", r.dataset_id},
                     {"model_id", r.model_id},
@@ -92,6 +129,7 @@ void writeInfluenceResults(const InfluenceResults& r, const std::string& path) {
                     {"tasks", tasks},
                     {"shards", shards},
                     {"records", records}};
+  if (r.contrast.refined) doc["contrast"] = toJson(r.contrast);
 
   namespace fs = std::filesystem;
   const fs::path target(path);
@@ -152,6 +190,7 @@ InfluenceResults readInfluenceResults(const std::string& path) {
       log.scored_by = s.at("scored_by");
       r.shards.push_back(std::move(log));
     }
+    if (doc.contains("contrast")) r.contrast = contrastFromJson(doc.at("contrast"));
     for (const auto& j : doc.at("records")) {
       InfluenceRow row;
       row.id = SampleId::parse(j.at("id"));
@@ -161,7 +200,9 @@ InfluenceResults readInfluenceResults(const std::string& path) {
       row.elite = j.at("elite");
       row.score_i = j.at("score_i");
       row.score_contrast = j.at("score_contrast");
+      row.delta = j.value("delta", 0.0);
       row.counterexample_template = j.at("counterexample_template");
+      row.counterexample_description = j.value("counterexample_description", std::string());
       row.refined_weight = j.at("refined_weight");
       row.sampling_probability = j.at("sampling_probability");
       row.worker_id = j.at("worker_id");

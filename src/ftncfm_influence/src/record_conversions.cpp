@@ -12,6 +12,7 @@ ftncfm_msgs::InfluenceRecord toRos(const InfluenceRow& row) {
   rec.elite = row.elite;
   rec.score_i = row.score_i;
   rec.score_contrast = row.score_contrast;
+  rec.delta = row.delta;
   rec.counterexample_template = row.counterexample_template;
   rec.refined_weight = row.refined_weight;
   rec.sampling_probability = row.sampling_probability;
@@ -27,6 +28,7 @@ InfluenceRow fromRos(const ftncfm_msgs::InfluenceRecord& record) {
   row.elite = record.elite;
   row.score_i = record.score_i;
   row.score_contrast = record.score_contrast;
+  row.delta = record.delta;
   row.counterexample_template = record.counterexample_template;
   row.refined_weight = record.refined_weight;
   row.sampling_probability = record.sampling_probability;

@@ -55,6 +55,16 @@ class InfluenceEngine {
   std::vector<double> score(const std::vector<uint32_t>& samples, const std::vector<float>& s_val,
                             uint32_t chunk_size, const ChunkCallback& after_chunk = {}) const;
 
+  // Stage 2: g_test, the flat mean loss gradient over `samples` (data set indices; a task's
+  // validation samples), in the model's parameter order.
+  std::vector<float> meanGradient(const std::vector<size_t>& samples) const;
+  // g^T direction for samples that need not be in the data set (counterexamples: an elite's L, S
+  // and A with another image or instruction), batched like score(). Their state and action
+  // follow the data set's state_names / action_names.
+  std::vector<double> scoreSamples(const std::vector<Sample>& samples,
+                                   const std::vector<float>& direction,
+                                   uint32_t chunk_size = 256) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

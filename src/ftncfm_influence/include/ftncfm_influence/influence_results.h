@@ -12,7 +12,8 @@
 namespace ftncfm::influence {
 
 // Stage 1 fills id, task, base_score, elite, refined_weight (= base_score until Stage 2 refines
-// the elites) and worker_id; the Stage 2 and weighting fields stay 0 / "".
+// the elites) and worker_id; the Stage 2 and weighting fields stay 0 / "" until contrast_node
+// refines the elites (score_i, score_contrast, delta, the template, refined_weight and p).
 struct InfluenceRow {
   SampleId id;
   std::string task;
@@ -20,8 +21,10 @@ struct InfluenceRow {
   double base_score = 0.0;
   bool elite = false;
   double score_i = 0.0;
-  double score_contrast = 0.0;
-  std::string counterexample_template;
+  double score_contrast = 0.0;  // the mean over the elite's counterexamples
+  double delta = 0.0;           // (score_i - score_contrast) / sigma
+  std::string counterexample_template;  // "" when not refined; "language:<group>" for a swap
+  std::string counterexample_description;
   double refined_weight = 0.0;
   double sampling_probability = 0.0;
   std::string worker_id;
@@ -34,6 +37,24 @@ struct ShardLog {
   uint32_t end = 0;
   std::vector<std::string> attempts;  // workers it was given to, in order
   std::string scored_by;              // the worker whose result was used
+};
+
+// What Stage 2 did to the records (absent from a stage-1 file: refined = false).
+struct ContrastSummary {
+  bool refined = false;
+  double beta = 0.0;
+  bool normalize_delta = true;
+  double sigma = 0.0;  // the RMS of (Score_i - Score_c) over the refined elites
+  double gamma = 0.0;  // uniform floor of the per-task probabilities
+  uint32_t counterexamples_per_elite = 0;
+  std::vector<std::string> templates;  // the requested order ([] = the parse's order)
+  uint32_t elites = 0;
+  uint32_t scene_counterexamples = 0;
+  uint32_t language_counterexamples = 0;
+  uint32_t unrefined_elites = 0;  // no valid counterexample: weight stays Score_base
+  double fraction_original_more_helpful = 0.0;
+  uint64_t seed = 0;
+  double seconds = 0.0;
 };
 
 struct InfluenceResults {
@@ -49,6 +70,7 @@ struct InfluenceResults {
   double elite_fraction = 0.0;
   LissaParams lissa;
   double seconds = 0.0;
+  ContrastSummary contrast;
 };
 
 // Writes atomically (temporary file beside `path`, then rename): a failure or a crash leaves no
