@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs
-  topic_tools)
+  geometry_msgs tf2 tf2_msgs topic_tools)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -16,13 +16,15 @@ find_package(nlohmann_json 3 REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ftncfm_ingest ftncfm_ingest_ros
-  CATKIN_DEPENDS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs topic_tools
+  CATKIN_DEPENDS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs geometry_msgs tf2 tf2_msgs
+    topic_tools
   DEPENDS OpenCV)
 
 add_library(ftncfm_ingest
   src/bag_ingest.cpp
   src/serialized_bounds.cpp
   src/episode_assembly.cpp
+  src/object_pose_buffer.cpp
   src/image_decode.cpp
   src/ingest_params.cpp
   src/stream_sync.cpp

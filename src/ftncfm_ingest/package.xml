@@ -16,6 +16,10 @@
   <depend>topic_tools</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
+  <!-- object poses on /tf (tf2_msgs/TFMessage), looked up per sample with tf2::BufferCore -->
+  <depend>geometry_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_msgs</depend>
   <depend>opencv</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <test_depend>rosunit</test_depend>

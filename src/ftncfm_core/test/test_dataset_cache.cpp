@@ -32,6 +32,11 @@ Dataset makeDataset() {
       s.obs.state = {0.5f * step, -1.25f};
       s.action = {0.1f, -0.2f, std::numeric_limits<float>::denorm_min(), 1.0f};
       s.rebuildable = episode == 0;
+      if (s.rebuildable) {  // episode 1 has no /tf: an empty scene state
+        s.scene_state.objects = {{"blue_bowl", {{0.1, -0.2, 0.03}}, {{1, 0, 0, 0}}},
+                                 {"red_cube", {{0.01 * step, 1e-17, 0.02}}, {{0.6, 0, 0, 0.8}}}};
+        s.scene_state.joint_positions = {0.5 * step + 1e-12, -1.25};
+      }
       d.samples.push_back(s);
     }
   }
@@ -96,7 +101,16 @@ TEST_F(DatasetCacheTest, RoundTripKeepsEverything) {
     EXPECT_EQ(a.obs.state, b.obs.state);
     EXPECT_EQ(a.action, b.action);
     EXPECT_EQ(a.rebuildable, b.rebuildable);
+    ASSERT_EQ(a.scene_state.objects.size(), b.scene_state.objects.size());
+    for (size_t k = 0; k < a.scene_state.objects.size(); ++k) {
+      EXPECT_EQ(a.scene_state.objects[k].name, b.scene_state.objects[k].name);
+      EXPECT_EQ(a.scene_state.objects[k].pos, b.scene_state.objects[k].pos);
+      EXPECT_EQ(a.scene_state.objects[k].quat, b.scene_state.objects[k].quat);
+    }
+    EXPECT_EQ(a.scene_state.joint_positions, b.scene_state.joint_positions);  // bit for bit
   }
+  EXPECT_FALSE(back.samples[0].scene_state.empty());
+  EXPECT_TRUE(back.samples[3].scene_state.empty());
   EXPECT_EQ(datasetId(back), id);
   // Nothing but the cache itself is left in the directory.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "sub"), fs::directory_iterator()), 1);
@@ -109,6 +123,9 @@ TEST_F(DatasetCacheTest, IdChangesWithContent) {
   EXPECT_NE(datasetId(d), id);
   d = makeDataset();
   d.validation_indices = {5, 4, 3};
+  EXPECT_NE(datasetId(d), id);
+  d = makeDataset();
+  d.samples[1].scene_state.objects[1].pos[1] = 0.0;  // was 1e-17
   EXPECT_NE(datasetId(d), id);
 }
 

@@ -15,6 +15,8 @@ instruction_topic: /instruction                       # std_msgs/String, require
 task_topic: /task                                     # std_msgs/String, optional
 scene_spec_topic: /scene_spec                         # std_msgs/String JSON, optional (makes samples rebuildable)
 episode_topic: /episode                               # std_msgs/String "start k" / "end k success|failure"
+tf_topic: /tf                                         # tf2_msgs/TFMessage object poses, optional (each sample's scene state)
+world_frame: world                                    # tf frame whose children are the objects
 
 # --- state and action -----------------------------------------------------------------------
 joint_names: []                    # joints of the state, by name across all joint_state_topics;

@@ -10,6 +10,7 @@
 #include <std_msgs/Float32MultiArray.h>
 #include <std_msgs/Float64MultiArray.h>
 #include <std_msgs/String.h>
+#include <tf2_msgs/TFMessage.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -100,7 +101,8 @@ enum class Role {
   kInstruction,
   kTask,
   kScene,
-  kMarker
+  kMarker,
+  kTf
 };
 
 bool isData(Role r) {
@@ -289,6 +291,10 @@ void BagIngestor::resolveTopics() {
     requireType(p_.scene_spec_topic, text);
     roles_[p_.scene_spec_topic] = Role::kScene;
   }
+  if (has(p_.tf_topic)) {
+    requireType(p_.tf_topic, {"tf2_msgs/TFMessage"});
+    roles_[p_.tf_topic] = Role::kTf;
+  }
   if (has(p_.episode_topic)) {
     requireType(p_.episode_topic, text);
     roles_[p_.episode_topic] = Role::kMarker;
@@ -429,6 +435,7 @@ void BagIngestor::startEpisode(uint32_t index, int64_t t) {
   ep_->task = pending_task_;
   ep_->scene_spec = pending_scene_;
   ep_->has_scene_spec = pending_has_scene_;
+  if (roles_.count(p_.tf_topic)) ep_->streams.object_poses.emplace(p_.world_frame);
   pending_instruction_.clear();
   pending_task_.clear();
   pending_scene_.clear();
@@ -575,6 +582,19 @@ void BagIngestor::handle(const rosbag::MessageInstance& m, Role role, int64_t t)
       if (!marker.start && !marker.success) ep.marked_failure = true;
       break;
     }
+    case Role::kTf: {
+      // No stamp order check: several broadcasters interleave on /tf, and tf2 sorts.
+      const auto msg = instantiate<tf2_msgs::TFMessage>(m);
+      for (const auto& tr : msg->transforms) {
+        const auto& q = tr.transform.rotation;
+        const auto& p = tr.transform.translation;
+        const int64_t stamp =
+            tr.header.stamp.isZero() ? t : static_cast<int64_t>(tr.header.stamp.toNSec());
+        ep.streams.object_poses->add(tr.header.frame_id, tr.child_frame_id, stamp, {p.x, p.y, p.z},
+                                     {q.w, q.x, q.y, q.z});
+      }
+      break;
+    }
   }
 }
 
@@ -590,9 +610,12 @@ void BagIngestor::finishEpisode() {
   c_.progress.episodes_done++;
   const std::string episode = std::to_string(ep.index);
   const double start_s = toSeconds(ep.start_ns);
-  const auto bad = [&](const std::string& topic, const std::string& problem) {
-    reject(ep, IngestError(path_, topic, start_s, "episode " + episode + ": " + problem));
+  const auto bad_at = [&](const std::string& topic, double time_s, const std::string& problem) {
+    reject(ep, IngestError(path_, topic, time_s, "episode " + episode + ": " + problem));
     c_.report.skipped.push_back({name_, episode, ep.bad->what()});
+  };
+  const auto bad = [&](const std::string& topic, const std::string& problem) {
+    bad_at(topic, start_s, problem);
   };
   if (ep.bad) {
     c_.report.skipped.push_back({name_, episode, ep.bad->what()});
@@ -647,6 +670,8 @@ void BagIngestor::finishEpisode() {
   AssembledEpisode assembled;
   try {
     assembled = assembleEpisode(ep.streams, grid);
+  } catch (const PoseLookupError& e) {
+    return bad_at(p_.tf_topic, toSeconds(e.timeNs()), e.what());
   } catch (const std::invalid_argument& e) {
     return bad(derive_actions_ ? p_.joint_state_topics.front() : p_.action_topic, e.what());
   }

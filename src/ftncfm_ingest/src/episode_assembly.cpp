@@ -15,18 +15,22 @@ const ScalarSeries& joint(const EpisodeStreams& streams, const std::string& name
   return it->second;
 }
 
-// All joints at t, or nothing if one has no value within tolerance.
-std::optional<std::vector<float>> stateAt(const EpisodeStreams& streams,
-                                          const std::vector<std::string>& joints, int64_t t,
-                                          const StepGrid& grid, int64_t tolerance_ns) {
-  std::vector<float> state;
+// All joints at t (as recorded, double), or nothing if one has no value within tolerance.
+std::optional<std::vector<double>> stateAt(const EpisodeStreams& streams,
+                                           const std::vector<std::string>& joints, int64_t t,
+                                           const StepGrid& grid, int64_t tolerance_ns) {
+  std::vector<double> state;
   state.reserve(joints.size());
   for (const auto& name : joints) {
     const auto value = joint(streams, name).at(t, grid.state_sync, tolerance_ns);
     if (!value) return std::nullopt;
-    state.push_back(static_cast<float>(*value));
+    state.push_back(*value);
   }
   return state;
+}
+
+std::vector<float> toFloat(const std::vector<double>& values) {
+  return std::vector<float>(values.begin(), values.end());
 }
 
 }  // namespace
@@ -72,9 +76,11 @@ AssembledEpisode assembleEpisode(EpisodeStreams& streams, const StepGrid& grid) 
       const auto now = stateAt(streams, grid.action_joints, t, grid, tolerance_ns);
       const auto next = stateAt(streams, grid.action_joints, timeOf(k + 1), grid, tolerance_ns);
       if (now && next) {
-        action.emplace(now->size());
-        for (size_t j = 0; j < now->size(); ++j) {
-          (*action)[j] = static_cast<float>(((*next)[j] - (*now)[j]) * grid.rate_hz);
+        // The difference of the float states, as the samples hold them.
+        const std::vector<float> a = toFloat(*now), b = toFloat(*next);
+        action.emplace(a.size());
+        for (size_t j = 0; j < a.size(); ++j) {
+          (*action)[j] = static_cast<float>((b[j] - a[j]) * grid.rate_hz);
         }
       }
     } else if (const auto a = nearestIndex(streams.action_times, t, tolerance_ns)) {
@@ -87,8 +93,12 @@ AssembledEpisode assembleEpisode(EpisodeStreams& streams, const StepGrid& grid) 
     Sample sample;
     sample.id.step = k;
     sample.obs.image = streams.images[*image];
-    sample.obs.state = std::move(*state);
+    sample.obs.state = toFloat(*state);
     sample.action = std::move(*action);
+    if (streams.object_poses) {
+      sample.scene_state.objects = streams.object_poses->posesAt(t, tolerance_ns);
+      sample.scene_state.joint_positions = std::move(*state);
+    }
     out.samples.push_back(std::move(sample));
   }
   return out;

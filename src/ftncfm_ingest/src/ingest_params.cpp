@@ -89,6 +89,8 @@ const std::map<std::string, Setter>& setters() {
       TEXT(task_topic),
       TEXT(scene_spec_topic),
       TEXT(episode_topic),
+      TEXT(tf_topic),
+      TEXT(world_frame),
       LIST(joint_names),
       NUMBER(action_rate_hz),
       {"state_sync",
@@ -188,6 +190,9 @@ void IngestParams::validate() const {
   }
   if ((image_width == 0) != (image_height == 0) || image_width < 0 || image_height < 0) {
     bad("image_width", "image_width and image_height must both be positive, or both 0");
+  }
+  if (!tf_topic.empty() && (world_frame.empty() || world_frame == "/")) {
+    bad("world_frame", "empty, but tf_topic is set");
   }
   if (segmentation == Segmentation::kMarkers && episode_topic.empty()) {
     bad("episode_topic", "empty, but segmentation is markers");

@@ -75,7 +75,8 @@ void multiArrayLayout(Walker& w) {
 bool hasKnownLayout(const std::string& t) {
   return t == "sensor_msgs/Image" || t == "sensor_msgs/CompressedImage" ||
          t == "sensor_msgs/JointState" || t == "sensor_msgs/Joy" || t == "std_msgs/String" ||
-         t == "std_msgs/Float32MultiArray" || t == "std_msgs/Float64MultiArray";
+         t == "std_msgs/Float32MultiArray" || t == "std_msgs/Float64MultiArray" ||
+         t == "tf2_msgs/TFMessage";
 }
 
 void checkSerializedBounds(const std::string& t, const uint8_t* data, size_t size) {
@@ -105,6 +106,13 @@ void checkSerializedBounds(const std::string& t, const uint8_t* data, size_t siz
   } else if (t == "std_msgs/Float32MultiArray" || t == "std_msgs/Float64MultiArray") {
     multiArrayLayout(w);
     w.array(t == "std_msgs/Float32MultiArray" ? 4 : 8, "data");
+  } else if (t == "tf2_msgs/TFMessage") {
+    const uint32_t n = w.length("transforms");
+    for (uint32_t i = 0; i < n; ++i) {  // each one's header stops a huge n at the first overrun
+      w.header();
+      w.string("child_frame_id");
+      w.skip(7 * 8, "translation and rotation");
+    }
   }
   // Other types are not decoded by ingest.
 }

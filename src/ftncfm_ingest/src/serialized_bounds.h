@@ -11,7 +11,7 @@
 namespace ftncfm::ingest {
 
 // True for the types checkSerializedBounds knows (sensor_msgs/Image, CompressedImage, JointState,
-// Joy, std_msgs/String, Float32MultiArray, Float64MultiArray).
+// Joy, std_msgs/String, Float32MultiArray, Float64MultiArray, tf2_msgs/TFMessage).
 bool hasKnownLayout(const std::string& datatype);
 
 // Throws std::invalid_argument ("corrupt sensor_msgs/JointState message: ...") when a length

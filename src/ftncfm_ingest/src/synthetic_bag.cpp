@@ -8,6 +8,7 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/Joy.h>
 #include <std_msgs/String.h>
+#include <tf2_msgs/TFMessage.h>
 #include <topic_tools/shape_shifter.h>
 
 #include <cstring>
@@ -32,6 +33,16 @@ void syntheticColor(uint32_t step, uint8_t rgb[3]) {
   rgb[0] = static_cast<uint8_t>(40 + (step * 20) % 200);
   rgb[1] = 120;
   rgb[2] = static_cast<uint8_t>(220 - (step * 10) % 200);
+}
+
+ObjectPose syntheticObjectPose(const std::string& name, size_t object, uint32_t step) {
+  ObjectPose pose;
+  pose.name = name;
+  const double k = static_cast<double>(step), o = static_cast<double>(object);
+  pose.pos = {0.1 * (o + 1) + 0.01 * k, -0.02 * k, 0.05 * o};
+  const double yaw = 0.3 * o + 0.1 * k;
+  pose.quat = {std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2)};
+  return pose;
 }
 
 struct SyntheticBagWriter::Impl {
@@ -113,6 +124,22 @@ sensor_msgs::CompressedImage compressedImage(const SyntheticEpisode& e, uint32_t
   return msg;
 }
 
+geometry_msgs::TransformStamped transform(const std::string& parent, const ObjectPose& pose,
+                                          const ros::Time& t) {
+  geometry_msgs::TransformStamped tr;
+  tr.header.stamp = t;
+  tr.header.frame_id = parent;
+  tr.child_frame_id = pose.name;
+  tr.transform.translation.x = pose.pos[0];
+  tr.transform.translation.y = pose.pos[1];
+  tr.transform.translation.z = pose.pos[2];
+  tr.transform.rotation.w = pose.quat[0];
+  tr.transform.rotation.x = pose.quat[1];
+  tr.transform.rotation.y = pose.quat[2];
+  tr.transform.rotation.z = pose.quat[3];
+  return tr;
+}
+
 // The message's bytes as recorded, except the name array's count (right after the header), which
 // claims 2^30 entries: what a damaged recording looks like to a decoder.
 void writeWithCorruptNameCount(rosbag::Bag& bag, const std::string& topic, const ros::Time& t,
@@ -135,6 +162,9 @@ void writeWithCorruptNameCount(rosbag::Bag& bag, const std::string& topic, const
 }  // namespace
 
 void SyntheticBagWriter::write(const SyntheticEpisode& e) {
+  if (!e.tf_objects.empty() && e.tf_every == 0) {
+    throw std::invalid_argument("synthetic episode: tf_every must be at least 1");
+  }
   rosbag::Bag& bag = impl_->bag;
   const ros::Time start(e.start_s);
   if (e.markers)
@@ -175,6 +205,21 @@ void SyntheticBagWriter::write(const SyntheticEpisode& e) {
       } else {
         bag.write(topic, t, js);
       }
+    }
+    if (!e.tf_objects.empty() && step >= e.tf_first_step &&
+        (step - e.tf_first_step) % e.tf_every == 0) {
+      tf2_msgs::TFMessage tf;
+      for (size_t o = 0; o < e.tf_objects.size(); ++o) {
+        tf.transforms.push_back(
+            transform("world", syntheticObjectPose(e.tf_objects[o], o, step), t));
+      }
+      if (!e.tf_nested_child.empty()) {
+        ObjectPose offset;
+        offset.name = e.tf_nested_child;
+        offset.pos = {0.0, 0.0, 0.1};
+        tf.transforms.push_back(transform(e.tf_objects.front(), offset, t));
+      }
+      bag.write(bag_layout::kTfTopic, t, tf);
     }
     if (e.action) {
       sensor_msgs::Joy joy;

@@ -308,6 +308,88 @@ TEST_F(BagIngestTest, InvalidSceneSpecIsAWarning) {
   EXPECT_NE(r.report.warnings[0].find("not valid JSON"), std::string::npos);
 }
 
+void expectPose(const ObjectPose& actual, const ObjectPose& expected, const std::string& what) {
+  EXPECT_EQ(actual.name, expected.name) << what;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(actual.pos[k], expected.pos[k], 1e-9) << what;
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(actual.quat[k], expected.quat[k], 1e-9) << what;
+}
+
+TEST_F(BagIngestTest, SceneStateHoldsTheRecordedPosesAndJointsOfEachStep) {
+  SyntheticEpisode e;
+  e.steps = 5;
+  // Written unsorted, with a frame below an object that is not an object itself.
+  e.tf_objects = {"red_cube", "blue_bowl"};
+  e.tf_nested_child = "red_cube_marker";
+  bag("with_tf", {e});
+  const Dataset d = ingestBags(params_).dataset;
+  ASSERT_EQ(d.samples.size(), 5u);
+  for (uint32_t k = 0; k < 5; ++k) {
+    const SceneState& state = d.samples[k].scene_state;
+    const std::string what = "step " + std::to_string(k);
+    ASSERT_EQ(state.objects.size(), 2u) << what;
+    expectPose(state.objects[0], syntheticObjectPose("blue_bowl", 1, k), what);
+    expectPose(state.objects[1], syntheticObjectPose("red_cube", 0, k), what);
+    ASSERT_EQ(state.joint_positions.size(), 2u);
+    for (size_t j = 0; j < 2; ++j) {
+      EXPECT_NEAR(state.joint_positions[j], syntheticJoint(j, k), 1e-12) << what;
+      EXPECT_EQ(static_cast<float>(state.joint_positions[j]), d.samples[k].obs.state[j]) << what;
+    }
+  }
+  // The cache keeps it.
+  const std::string cache = (dir_ / "cache.ftds").string();
+  const Dataset loaded = loadDatasetCache((saveDatasetCache(d, cache), cache));
+  ASSERT_EQ(loaded.samples.size(), 5u);
+  expectPose(loaded.samples[3].scene_state.objects[1], syntheticObjectPose("red_cube", 0, 3),
+             "cached");
+  EXPECT_EQ(loaded.samples[3].scene_state.joint_positions,
+            d.samples[3].scene_state.joint_positions);
+}
+
+TEST_F(BagIngestTest, SceneStateInterpolatesBetweenTfStampsAndHoldsTheEndsWithinTolerance) {
+  SyntheticEpisode e;
+  e.steps = 6;
+  e.tf_objects = {"red_cube"};
+  e.tf_first_step = 1;
+  e.tf_every = 2;  // poses at steps 1, 3, 5: steps 2 and 4 lie between stamps, 0 before the first
+  bag("sparse_tf", {e});
+  params_.sync_tolerance_s = 0.15;  // the grid reaches 1.6 s, 0.1 s after the last stamp
+  const Dataset d = ingestBags(params_).dataset;
+  ASSERT_EQ(d.samples.size(), 7u);
+  for (uint32_t k = 1; k <= 5; ++k) {
+    expectPose(d.samples[k].scene_state.objects.at(0), syntheticObjectPose("red_cube", 0, k),
+               "step " + std::to_string(k));
+  }
+  expectPose(d.samples[0].scene_state.objects.at(0), syntheticObjectPose("red_cube", 0, 1),
+             "step 0 (the first pose, 0.1 s later)");
+  expectPose(d.samples[6].scene_state.objects.at(0), syntheticObjectPose("red_cube", 0, 5),
+             "step 6 (the last pose, 0.1 s earlier)");
+  // Beyond the tolerance the end is not held: the episode is bad, located at step 0.
+  params_.sync_tolerance_s = 0.05;
+  try {
+    ingestBags(params_);
+    ADD_FAILURE() << "no error";
+  } catch (const IngestError& error) {
+    EXPECT_EQ(error.topic(), "/tf");
+    EXPECT_NEAR(error.time(), 1.0, 1e-6) << error.what();
+    EXPECT_NE(std::string(error.what()).find("episode 0: no pose of 'red_cube'"), std::string::npos)
+        << error.what();
+  }
+}
+
+TEST_F(BagIngestTest, WithoutTfTheSceneStatesAreEmpty) {
+  SyntheticEpisode plain;
+  bag("no_tf", {plain});
+  for (const Sample& s : ingestBags(params_).dataset.samples) EXPECT_TRUE(s.scene_state.empty());
+  // A recorded /tf is ignored when tf_topic is off.
+  params_.bag_paths.clear();
+  SyntheticEpisode with_tf;
+  with_tf.tf_objects = {"red_cube"};
+  bag("with_tf", {with_tf});
+  EXPECT_FALSE(ingestBags(params_).dataset.samples.front().scene_state.empty());
+  params_.tf_topic = "";
+  for (const Sample& s : ingestBags(params_).dataset.samples) EXPECT_TRUE(s.scene_state.empty());
+}
+
 // Bad input: each fault fails with a located error, or is skipped and reported.
 struct Fault {
   std::string name;
@@ -333,6 +415,13 @@ TEST_F(BagIngestTest, BadEpisodesFailOrAreSkipped) {
       {"corrupt_length", [](SyntheticEpisode& e) { e.corrupt_length_step = 2; }, "/joint_states",
        "episode 1: corrupt sensor_msgs/JointState message (76 bytes): name of 1073741824 strings "
        "cannot fit in the 56 bytes that remain"},
+      // An object whose pose starts on /tf after the episode does: step 0 has none.
+      {"pose_missing",
+       [](SyntheticEpisode& e) {
+         e.tf_objects = {"red_cube"};
+         e.tf_first_step = 2;
+       },
+       "/tf", "episode 1: no pose of 'red_cube' in frame 'world' at 3.000000 s"},
   };
   for (const auto& fault : faults) {
     params_.bag_paths.clear();

@@ -1,7 +1,9 @@
-// The ROS-free parts of ingest: image decoding, stream sampling, tasks, the split, parameters.
+// The ROS-free parts of ingest: image decoding, stream sampling, object poses, tasks, the split,
+// parameters.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,6 +15,7 @@
 #include "ftncfm_ingest/episode_assembly.h"
 #include "ftncfm_ingest/image_decode.h"
 #include "ftncfm_ingest/ingest_params.h"
+#include "ftncfm_ingest/object_pose_buffer.h"
 #include "ftncfm_ingest/stream_sync.h"
 #include "ftncfm_ingest/task_resolver.h"
 #include "ftncfm_ingest/validation_split.h"
@@ -252,6 +255,73 @@ TEST(EpisodeAssembly, DropsStepsWithoutDataInTolerance) {
   EXPECT_EQ(out.samples[2].action[0], 3.0f);
 }
 
+TEST(ObjectPoseBuffer, LooksUpTheWorldsChildrenInAnyInsertionOrder) {
+  ObjectPoseBuffer poses("/world");
+  const double s = std::sqrt(0.5);
+  // Out of time order, tf1-style leading slashes, a frame below an object.
+  poses.add("world", "/cube", 300, {3, 0, 0}, {s, 0, 0, s});  // 90 degrees about z
+  poses.add("/world", "cube", 100, {1, 0, 0}, {1, 0, 0, 0});
+  poses.add("world", "ball", 100, {0, 1, 0}, {1, 0, 0, 0});
+  poses.add("world", "ball", 300, {0, 1, 0}, {1, 0, 0, 0});
+  poses.add("cube", "cube_marker", 100, {0, 0, 1}, {1, 0, 0, 0});
+  poses.add("cube", "cube_marker", 300, {0, 0, 1}, {1, 0, 0, 0});
+  EXPECT_EQ(poses.objects(), (std::vector<std::string>{"ball", "cube"}));
+
+  const std::vector<ObjectPose> mid = poses.posesAt(200, 0);
+  ASSERT_EQ(mid.size(), 2u);
+  EXPECT_EQ(mid[0].name, "ball");
+  EXPECT_EQ(mid[1].name, "cube");
+  EXPECT_NEAR(mid[1].pos[0], 2.0, 1e-12);  // halfway
+  const double c = std::cos(M_PI / 8);     // slerp: 45 degrees about z
+  EXPECT_NEAR(mid[1].quat[0], c, 1e-9);
+  EXPECT_NEAR(mid[1].quat[3], std::sqrt(1 - c * c), 1e-9);
+
+  EXPECT_NEAR(poses.posesAt(330, 50)[1].pos[0], 3.0, 1e-12);  // past the end within tolerance
+  try {
+    poses.posesAt(400, 50);
+    ADD_FAILURE() << "no error past the end";
+  } catch (const PoseLookupError& e) {
+    EXPECT_EQ(e.timeNs(), 400);
+    EXPECT_NE(std::string(e.what()).find("no pose of 'ball' in frame 'world'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(poses.posesAt(10, 50), PoseLookupError);  // before the start
+
+  const double nan = std::nan("");
+  EXPECT_THROW(poses.add("world", "cube", 400, {nan, 0, 0}, {1, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(poses.add("world", "cube", 400, {0, 0, 0}, {2, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(poses.add("world", "", 400, {0, 0, 0}, {1, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(poses.add("cube", "cube", 400, {0, 0, 0}, {1, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(ObjectPoseBuffer(""), std::invalid_argument);
+}
+
+TEST(EpisodeAssembly, SceneStatesOnlyWithObjectPoses) {
+  EpisodeStreams streams;
+  for (int k = 0; k < 3; ++k) {
+    const int64_t t = 1'000'000'000 + k * 100'000'000;
+    streams.image_times.push_back(t);
+    streams.images.emplace_back();
+    streams.joints["a"].push(t, 0.1 + 1e-9 * k);  // below float precision: kept in double
+    streams.action_times.push_back(t);
+    streams.actions.push_back({0.f});
+  }
+  StepGrid grid;
+  grid.state_joints = {"a"};
+  for (const Sample& s : assembleEpisode(streams, grid).samples) EXPECT_TRUE(s.scene_state.empty());
+  streams.object_poses.emplace("world");
+  streams.object_poses->add("world", "cube", 1'000'000'000, {1, 2, 3}, {1, 0, 0, 0});
+  streams.object_poses->add("world", "cube", 1'200'000'000, {1, 2, 3}, {1, 0, 0, 0});
+  const AssembledEpisode out = assembleEpisode(streams, grid);
+  ASSERT_EQ(out.samples.size(), 3u);
+  for (uint32_t k = 0; k < 3; ++k) {
+    const SceneState& state = out.samples[k].scene_state;
+    ASSERT_EQ(state.objects.size(), 1u);
+    EXPECT_EQ(state.objects[0].pos, (std::array<double, 3>{{1, 2, 3}}));
+    ASSERT_EQ(state.joint_positions.size(), 1u);
+    EXPECT_DOUBLE_EQ(state.joint_positions[0], 0.1 + 1e-9 * k);
+  }
+}
+
 TEST(TaskResolver, NormalizesInstructions) {
   EXPECT_EQ(normalizeInstruction("  Push the  RED cube\tleft of the bowl. "),
             "push the red cube left of the bowl");
@@ -369,7 +439,17 @@ TEST(IngestParams, SetParsesAndRejects) {
   EXPECT_NO_THROW(p.validate());
   p.validation_fraction = 1.0;
   EXPECT_THROW(p.validate(), std::invalid_argument);
-  EXPECT_GE(IngestParams::names().size(), 25u);
+  p.validation_fraction = 0.1;
+  p.set("world_frame", {""});
+  try {
+    p.validate();
+    ADD_FAILURE() << "an empty world frame with a tf topic passed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'world_frame'"), std::string::npos) << e.what();
+  }
+  p.set("tf_topic", {""});  // no object poses: no world frame needed
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_GE(IngestParams::names().size(), 27u);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <std_msgs/Float32MultiArray.h>
 #include <std_msgs/Float64MultiArray.h>
 #include <std_msgs/String.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <cstring>
 #include <stdexcept>
@@ -83,6 +84,14 @@ TEST(SerializedBounds, EveryKnownTypeIsCheckedBeforeAllocation) {
   std_msgs::Float64MultiArray f64;
   f64.data = {1.0, 2.0, 3.0};
   expectChecked(f64);
+  tf2_msgs::TFMessage tf;
+  tf.transforms.resize(2);
+  tf.transforms[0].header.frame_id = "world";
+  tf.transforms[0].child_frame_id = "cube";
+  tf.transforms[0].transform.rotation.w = 1.0;
+  tf.transforms[1].header.frame_id = "world";
+  tf.transforms[1].child_frame_id = "ball";
+  expectChecked(tf);
   EXPECT_TRUE(hasKnownLayout("sensor_msgs/JointState"));
   EXPECT_FALSE(hasKnownLayout("geometry_msgs/Pose"));
 }

@@ -4,11 +4,13 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ftncfm_core/sample.h"
 #include "ftncfm_ingest/ingest_params.h"
+#include "ftncfm_ingest/object_pose_buffer.h"
 #include "ftncfm_ingest/stream_sync.h"
 
 namespace ftncfm::ingest {
@@ -23,6 +25,8 @@ struct EpisodeStreams {
   std::map<std::string, std::pair<size_t, size_t>> joint_rank;  // joint -> (topic, position)
   std::vector<int64_t> action_times;                            // ns, ascending
   std::vector<std::vector<float>> actions;
+  // Set when the bag records object poses (the tf topic): each sample then gets its SceneState.
+  std::optional<ObjectPoseBuffer> object_poses;
 };
 
 struct StepGrid {
@@ -35,13 +39,15 @@ struct StepGrid {
 };
 
 struct AssembledEpisode {
-  std::vector<Sample> samples;  // id.step = grid index; task/instruction/ids left to the caller
+  // id.step = grid index; task/instruction/ids left to the caller. With object poses, each
+  // sample's scene_state holds them and the state joints in double precision.
+  std::vector<Sample> samples;
   size_t steps_unsynced = 0;    // grid steps where a stream had nothing within tolerance
 };
 
 // Grid: t_k = t_0 + k / rate from the first action (or, deriving, from the first time every
 // state joint has data) to the last one. Throws std::invalid_argument (a missing joint, no
-// actions, no state).
+// actions, no state), PoseLookupError (an object pose missing at a step's time).
 AssembledEpisode assembleEpisode(EpisodeStreams& streams, const StepGrid& grid);
 
 }  // namespace ftncfm::ingest

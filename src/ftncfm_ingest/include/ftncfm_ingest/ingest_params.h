@@ -35,6 +35,10 @@ struct IngestParams {
   std::string scene_spec_topic = bag_layout::kSceneSpecTopic;     // std_msgs/String (JSON)
   std::string episode_topic =
       bag_layout::kEpisodeTopic;  // std_msgs/String "start k" / "end k success"
+  // tf2_msgs/TFMessage: the poses of the world frame's children (the objects) at each sample's
+  // step go into Sample::scene_state; a bag without it gives empty scene states.
+  std::string tf_topic = bag_layout::kTfTopic;
+  std::string world_frame = "world";
 
   // State: joints selected by name across all JointState topics; empty = every joint of the
   // first episode, ordered by topic (as listed here), then by place in the message.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ftncfm_core/bag_layout.h"
+#include "ftncfm_core/sample.h"
 
 namespace ftncfm::ingest {
 
@@ -29,6 +30,13 @@ struct SyntheticEpisode {
   std::string instruction = "push the red cube left of the bowl";  // "" = none
   std::string task;                                                // "" = no /task message
   std::string scene_spec;                                          // "" = no /scene_spec message
+  // Objects whose poses (syntheticObjectPose) go on /tf, children of "world", at every tf_every-th
+  // step from tf_first_step on; empty = no /tf topic. tf_nested_child, if set, is a child of the
+  // first object (not an object itself).
+  std::vector<std::string> tf_objects;
+  uint32_t tf_every = 1;
+  uint32_t tf_first_step = 0;
+  std::string tf_nested_child;
   bool markers = false;  // "start k" / "end k success|failure" on /episode
   bool success = true;
   bool end_marker = true;
@@ -45,6 +53,9 @@ struct SyntheticEpisode {
 double syntheticJoint(size_t joint, uint32_t step);  // joint index across all topics, in order
 std::vector<float> syntheticAction(uint32_t step);   // 4 axes
 void syntheticColor(uint32_t step, uint8_t rgb[3]);  // the uniform color of step's image
+// Object `object` of tf_objects (named name) at step: moving linearly and turning about z at a
+// constant rate, so tf2's interpolation (linear, slerp) between stamps gives it exactly.
+ObjectPose syntheticObjectPose(const std::string& name, size_t object, uint32_t step);
 
 class SyntheticBagWriter {
  public:
