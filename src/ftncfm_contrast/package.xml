@@ -10,8 +10,12 @@
   <buildtool_depend>catkin</buildtool_depend>
   <!-- The weights-to-probabilities mapping the refinement shares with stage 3. -->
   <depend>ftncfm_core</depend>
+  <!-- scene rebuild and counterexample rendering in the simulator -->
+  <depend>ftncfm_sim</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <!-- parse_json.h includes nlohmann/json.hpp -->
   <build_export_depend>nlohmann-json3-dev</build_export_depend>
   <test_depend>rosunit</test_depend>
+  <!-- test_scene_rebuild ingests recorded episodes into a data set -->
+  <test_depend>ftncfm_ingest</test_depend>
 </package>
