@@ -25,6 +25,31 @@ double planarDistance(const std::array<double, 3>& a, double x, double y) {
 
 void ExpertPolicy::reset(const std::string& /*instruction*/) { enter("start"); }
 
+const std::vector<std::string>& ExpertPolicy::phases(const std::string& family) {
+  static const std::vector<std::string> reach = {"start", "approach", "descend"};
+  static const std::vector<std::string> push = {"start",   "rise", "approach",
+                                                "descend", "push", "retreat"};
+  static const std::vector<std::string> pick_place = {
+      "start", "approach", "descend", "close", "lift", "carry", "lower", "release", "retreat"};
+  if (family == "reach") return reach;
+  if (family == "push") return push;
+  if (family == "pick_place") return pick_place;
+  throw std::invalid_argument("expert: no strategy for family '" + family + "'");
+}
+
+void ExpertPolicy::resumeAt(const std::string& phase, int phase_steps) {
+  const auto& known = phases(findTask(env_->spec().task).family);
+  if (std::find(known.begin(), known.end(), phase) == known.end()) {
+    std::string list;
+    for (const auto& p : known) list += (list.empty() ? "" : ", ") + p;
+    throw std::invalid_argument("expert: task " + env_->spec().task + " has no phase '" + phase +
+                                "' (phases: " + list + ")");
+  }
+  if (phase_steps < 0) throw std::invalid_argument("expert: phase_steps must be >= 0");
+  phase_ = phase;
+  phase_steps_ = phase_steps;
+}
+
 void ExpertPolicy::enter(const std::string& phase) {
   phase_ = phase;
   phase_steps_ = 0;

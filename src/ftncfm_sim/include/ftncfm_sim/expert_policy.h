@@ -24,6 +24,11 @@ class ExpertPolicy : public Policy {
   std::vector<float> act(const Observation& obs) override;
   std::string name() const override { return "expert"; }
   std::string phase() const { return phase_; }  // for logging and tests
+  // Continues from a phase instead of the start, e.g. the phase inferred for a recorded state (the
+  // counterexample oracle); throws std::invalid_argument naming the phase and the family's phases.
+  void resumeAt(const std::string& phase, int phase_steps = 0);
+  // Every phase of a family's strategy ("reach", "push", "pick_place"), "start" first.
+  static const std::vector<std::string>& phases(const std::string& family);
 
  private:
   std::vector<float> reach();
