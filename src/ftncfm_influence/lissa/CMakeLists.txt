@@ -13,6 +13,7 @@ add_library(ftncfm_lissa
   ${FTNCFM_LISSA_DIR}/src/lissa_params.cpp
   ${FTNCFM_LISSA_DIR}/src/rank_statistics.cpp
   ${FTNCFM_LISSA_DIR}/src/reference_solvers.cpp
+  ${FTNCFM_LISSA_DIR}/src/scoring_options.cpp
   ${FTNCFM_LISSA_DIR}/src/regression_problem.cpp
   ${FTNCFM_LISSA_DIR}/src/synthetic_problems.cpp)
 target_include_directories(ftncfm_lissa PUBLIC

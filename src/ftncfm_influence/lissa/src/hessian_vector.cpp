@@ -28,6 +28,28 @@ at::Tensor randomUnitVector(int64_t n, uint64_t seed, const at::TensorOptions& o
   return v / v.norm();
 }
 
+// One forward-mode level; exiting clears every tangent set in it (also on a throw).
+class DualLevel {
+ public:
+  DualLevel() : level_(torch::autograd::forward_ad::enter_dual_level()) {}
+  ~DualLevel() { torch::autograd::forward_ad::exit_dual_level(level_); }
+  DualLevel(const DualLevel&) = delete;
+  DualLevel& operator=(const DualLevel&) = delete;
+  uint64_t level() const { return level_; }
+
+ private:
+  uint64_t level_;
+};
+
+at::Tensor innerProduct(const std::vector<at::Tensor>& parts, const std::vector<at::Tensor>& v,
+                        const at::TensorOptions& options) {
+  at::Tensor inner = at::zeros({}, options);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].defined()) inner = inner + (parts[i] * v[i]).sum();
+  }
+  return inner;
+}
+
 }  // namespace
 
 at::Tensor outputJacobianVectorProduct(const RegressionProblem& problem, const at::Tensor& outputs,
@@ -36,46 +58,77 @@ at::Tensor outputJacobianVectorProduct(const RegressionProblem& problem, const a
   auto w = at::zeros_like(outputs).requires_grad_(true);
   auto vjp = torch::autograd::grad({outputs}, problem.params, {w}, /*retain_graph=*/true,
                                    /*create_graph=*/true, /*allow_unused=*/true);
-  auto v_parts = unflatten(v.to(outputs.scalar_type()), problem.params);
-  at::Tensor inner = at::zeros({}, outputs.options());
-  for (size_t i = 0; i < vjp.size(); ++i) {
-    if (vjp[i].defined()) inner = inner + (vjp[i] * v_parts[i]).sum();
-  }
+  const auto inner = innerProduct(vjp, unflatten(v.to(outputs.scalar_type()), problem.params),
+                                  outputs.options());
   if (!inner.requires_grad()) return at::zeros_like(outputs);  // no parameter reaches the outputs
   auto jv = torch::autograd::grad({inner}, {w}, {}, /*retain_graph=*/true, false, true)[0];
   return jv.defined() ? jv.detach() : at::zeros_like(outputs);
 }
 
-at::Tensor hessianVectorProduct(const RegressionProblem& problem, const at::Tensor& idx,
-                                const at::Tensor& v, HessianKind kind) {
+OutputsAndTangent forwardJacobianVectorProduct(const RegressionProblem& problem,
+                                               const at::Tensor& idx, const at::Tensor& v) {
+  at::NoGradGuard no_grad;  // forward-mode AD does not need the graph
+  DualLevel dual;
+  const auto dtype = problem.params.front().scalar_type();
+  const auto tangents = unflatten(v.detach().to(dtype), problem.params);
+  for (size_t i = 0; i < tangents.size(); ++i) {
+    problem.params[i]._set_fw_grad(tangents[i], dual.level(), /*is_inplace_op=*/false);
+  }
+  const auto outputs = problem.predict(idx);
+  const auto& tangent = outputs._fw_grad(dual.level());
+  OutputsAndTangent result;
+  // Copies: the level's exit clears the tangents, and a primal returned from a dual level must
+  // not keep the level's view.
+  result.jv = tangent.defined() ? tangent.clone() : at::zeros_like(outputs);
+  result.outputs = outputs.detach().clone();
+  return result;
+}
+
+std::vector<at::Tensor> hessianVectorProducts(const RegressionProblem& problem,
+                                              const at::Tensor& idx,
+                                              const std::vector<at::Tensor>& vs, HessianKind kind) {
+  std::vector<at::Tensor> products;
+  if (vs.empty()) return products;
   auto outputs = problem.predict(idx);
-  auto targets = problem.target(idx).to(outputs.scalar_type());
-  at::Tensor hv;
   if (kind == HessianKind::kGaussNewton) {
-    // Loss (1/(B k)) sum ||f - y||^2 has output Hessian 2/(B k) I: H_GN v = J^T (2/(B k)) J v.
-    auto jv = outputJacobianVectorProduct(problem, outputs, v);
+    // Loss (1/(B k)) sum ||f - y||^2 has output Hessian 2/(B k) I: H_GN v = J^T (2/(B k)) J v,
+    // J v by forward mode (cheaper than the double-backward trick), J^T by the shared graph.
     const double factor = 2.0 / static_cast<double>(outputs.numel());
-    hv = flatGradient(
-        torch::autograd::grad({outputs}, problem.params, {jv * factor}, false, false, true),
-        problem.params);
+    for (size_t t = 0; t < vs.size(); ++t) {
+      const auto jv = forwardJacobianVectorProduct(problem, idx, vs[t]).jv;
+      const bool retain = t + 1 < vs.size();
+      products.push_back(flatGradient(
+          torch::autograd::grad({outputs}, problem.params, {jv * factor}, retain, false, true),
+          problem.params));
+    }
   } else {
+    auto targets = problem.target(idx).to(outputs.scalar_type());
     auto loss = at::mse_loss(outputs, targets);
     auto grads = torch::autograd::grad({loss}, problem.params, {}, true, true, true);
-    auto v_parts = unflatten(v.to(outputs.scalar_type()), problem.params);
-    at::Tensor inner = at::zeros({}, outputs.options());
-    for (size_t i = 0; i < grads.size(); ++i) {
-      if (grads[i].defined()) inner = inner + (grads[i] * v_parts[i]).sum();
-    }
-    if (inner.requires_grad()) {
-      hv = flatGradient(torch::autograd::grad({inner}, problem.params, {}, false, false, true),
-                        problem.params);
-    } else {
-      hv = at::zeros_like(v);  // loss linear in theta: zero Hessian
+    for (size_t t = 0; t < vs.size(); ++t) {
+      const auto inner = innerProduct(grads, unflatten(vs[t].to(outputs.scalar_type()),
+                                                       problem.params),
+                                      outputs.options());
+      if (inner.requires_grad()) {
+        const bool retain = t + 1 < vs.size();
+        products.push_back(flatGradient(
+            torch::autograd::grad({inner}, problem.params, {}, retain, false, true),
+            problem.params));
+      } else {
+        products.push_back(at::zeros_like(vs[t]));  // loss linear in theta: zero Hessian
+      }
     }
   }
-  hv = hv.detach().to(v.scalar_type());
-  if (problem.l2 != 0.0) hv = hv + problem.l2 * v;
-  return hv;
+  for (size_t t = 0; t < vs.size(); ++t) {
+    products[t] = products[t].detach().to(vs[t].scalar_type());
+    if (problem.l2 != 0.0) products[t] = products[t] + problem.l2 * vs[t];
+  }
+  return products;
+}
+
+at::Tensor hessianVectorProduct(const RegressionProblem& problem, const at::Tensor& idx,
+                                const at::Tensor& v, HessianKind kind) {
+  return hessianVectorProducts(problem, idx, {v}, kind).front();
 }
 
 PowerIterationResult powerIteration(const RegressionProblem& problem, const at::Tensor& idx,

@@ -119,72 +119,100 @@ LissaResult resolveLissaScale(const RegressionProblem& problem,
   return r;
 }
 
-LissaResult lissaInverseHvp(const RegressionProblem& problem, const at::Tensor& v,
-                            const std::vector<int64_t>& train_indices, const LissaParams& params) {
+std::vector<LissaResult> lissaInverseHvps(const RegressionProblem& problem,
+                                          const std::vector<at::Tensor>& vs,
+                                          const std::vector<int64_t>& train_indices,
+                                          const LissaParams& params) {
   const auto start = std::chrono::steady_clock::now();
   validateProblem(problem);
-  if (!v.defined() || v.dim() != 1 || v.numel() != parameterCount(problem)) {
-    throw std::invalid_argument("lissa: v must be a flat vector of " +
-                                std::to_string(parameterCount(problem)) + " entries");
+  if (vs.empty()) throw std::invalid_argument("lissa: no vectors to solve for");
+  // "v" alone when there is one vector, so single-task messages read as before.
+  auto name = [&vs](size_t t) {
+    return vs.size() == 1 ? std::string("v") : "vector " + std::to_string(t) + " of v";
+  };
+  for (size_t t = 0; t < vs.size(); ++t) {
+    const auto& v = vs[t];
+    if (!v.defined() || v.dim() != 1 || v.numel() != parameterCount(problem)) {
+      throw std::invalid_argument("lissa: " + name(t) + " must be a flat vector of " +
+                                  std::to_string(parameterCount(problem)) + " entries");
+    }
+    if (!at::isfinite(v).all().item<bool>()) {
+      throw NonFiniteError("lissa: the input " + name(t) +
+                           " (g_val) contains NaN/Inf: check the model outputs and the targets "
+                           "of the validation samples");
+    }
   }
-  if (!at::isfinite(v).all().item<bool>()) {
-    throw NonFiniteError(
-        "lissa: the input vector v (g_val) contains NaN/Inf: check the model outputs and the "
-        "targets "
-        "of the validation samples");
-  }
-  LissaResult r = resolveLissaScale(problem, train_indices, params);
+  const LissaResult resolved = resolveLissaScale(problem, train_indices, params);
+  std::vector<LissaResult> results(vs.size(), resolved);
   auto pool = training_pool(problem, train_indices);
   std::mt19937_64 rng(params.seed);
-  const auto vd = v.detach();
-  at::Tensor sum;
-  const double keep = 1.0 - r.damping;
-  const double epsilon = vd.scalar_type() == at::kDouble ? 2.2e-16 : 1.2e-7;
+  std::vector<at::Tensor> vd, sums(vs.size());
+  for (const auto& v : vs) vd.push_back(v.detach());
+  const double keep = 1.0 - resolved.damping;
   for (int64_t rep = 0; rep < params.repeats; ++rep) {
-    at::Tensor h = vd.clone();
-    std::vector<double> residuals;
-    residuals.reserve(static_cast<size_t>(params.depth));
-    double running_min = std::numeric_limits<double>::infinity();
-    int64_t growing = 0;
+    std::vector<at::Tensor> h;
+    for (const auto& v : vd) h.push_back(v.clone());
+    std::vector<std::vector<double>> residuals(vs.size());
+    std::vector<double> running_min(vs.size(), std::numeric_limits<double>::infinity());
+    std::vector<int64_t> growing(vs.size(), 0);
     for (int64_t j = 1; j <= params.depth; ++j) {
+      // One minibatch for every vector: one forward graph serves all their products.
       auto batch = indexTensor(draw_minibatch(pool, params.minibatch_size, rng));
-      // Every product is detached: no graph survives a step.
-      auto next = vd + keep * h - hessianVectorProduct(problem, batch, h, params.hessian) / r.scale;
-      const double residual = (next - h).norm().item<double>();
-      residuals.push_back(residual);
-      if (!std::isfinite(residual) || !at::isfinite(next).all().item<bool>()) {
-        r.residuals.push_back(residuals);
-        throw NonFiniteError("lissa: NaN/Inf at step " + std::to_string(j) + " of repeat " +
-                             std::to_string(rep) + " (" + describe(r) +
-                             "); if the data is finite, the recursion overflowed: increase the "
-                             "scale s or the damping d");
+      const auto products = hessianVectorProducts(problem, batch, h, params.hessian);
+      for (size_t t = 0; t < vs.size(); ++t) {
+        LissaResult& r = results[t];
+        // Every product is detached: no graph survives a step.
+        auto next = vd[t] + keep * h[t] - products[t] / r.scale;
+        const double residual = (next - h[t]).norm().item<double>();
+        residuals[t].push_back(residual);
+        if (!std::isfinite(residual) || !at::isfinite(next).all().item<bool>()) {
+          r.residuals.push_back(residuals[t]);
+          throw NonFiniteError("lissa: NaN/Inf at step " + std::to_string(j) + " of repeat " +
+                               std::to_string(rep) + (vs.size() == 1 ? "" : " for " + name(t)) +
+                               " (" + describe(r) +
+                               "); if the data is finite, the recursion overflowed: increase the "
+                               "scale s or the damping d");
+        }
+        // Residuals at round-off level (a converged recursion) jitter by orders of magnitude:
+        // they are not growth, so the running minimum is floored there.
+        const double epsilon = vd[t].scalar_type() == at::kDouble ? 2.2e-16 : 1.2e-7;
+        const double roundoff = kRoundoffFloor * epsilon * next.norm().item<double>();
+        const double reference = std::max(running_min[t], roundoff);
+        growing[t] = residual > params.divergence_factor * reference ? growing[t] + 1 : 0;
+        running_min[t] = std::min(running_min[t], residual);
+        if (growing[t] >= params.divergence_patience) {
+          r.residuals.push_back(residuals[t]);
+          std::ostringstream msg;
+          msg << "lissa diverged at step " << j << " of repeat " << rep
+              << (vs.size() == 1 ? "" : " for " + name(t))
+              << ": residual ||h_j - h_j-1|| = " << residual << " exceeded "
+              << params.divergence_factor << " x its running minimum " << running_min[t]
+              << " for " << params.divergence_patience << " consecutive steps (" << describe(r)
+              << "). Increase the scale s (it must exceed lambda_max of the "
+              << "minibatch Hessian) or the damping d (d*s must exceed |lambda_min| for an "
+              << "indefinite Hessian)";
+          throw DivergenceError(msg.str());
+        }
+        h[t] = next;
       }
-      // Residuals at round-off level (a converged recursion) jitter by orders of magnitude: they
-      // are not growth, so the running minimum is floored there.
-      const double roundoff = kRoundoffFloor * epsilon * next.norm().item<double>();
-      const double reference = std::max(running_min, roundoff);
-      growing = residual > params.divergence_factor * reference ? growing + 1 : 0;
-      running_min = std::min(running_min, residual);
-      if (growing >= params.divergence_patience) {
-        r.residuals.push_back(residuals);
-        std::ostringstream msg;
-        msg << "lissa diverged at step " << j << " of repeat " << rep
-            << ": residual ||h_j - h_j-1|| = " << residual << " exceeded "
-            << params.divergence_factor << " x its running minimum " << running_min << " for "
-            << params.divergence_patience << " consecutive steps (" << describe(r)
-            << "). Increase the scale s (it must exceed lambda_max of the "
-            << "minibatch Hessian) or the damping d (d*s must exceed |lambda_min| for an "
-            << "indefinite Hessian)";
-        throw DivergenceError(msg.str());
-      }
-      h = next;
     }
-    r.residuals.push_back(std::move(residuals));
-    sum = sum.defined() ? sum + h : h;
+    for (size_t t = 0; t < vs.size(); ++t) {
+      results[t].residuals.push_back(std::move(residuals[t]));
+      sums[t] = sums[t].defined() ? sums[t] + h[t] : h[t];
+    }
   }
-  r.solution = sum / (r.scale * static_cast<double>(params.repeats));
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return r;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (size_t t = 0; t < vs.size(); ++t) {
+    results[t].solution = sums[t] / (results[t].scale * static_cast<double>(params.repeats));
+    results[t].seconds = seconds;
+  }
+  return results;
+}
+
+LissaResult lissaInverseHvp(const RegressionProblem& problem, const at::Tensor& v,
+                            const std::vector<int64_t>& train_indices, const LissaParams& params) {
+  return lissaInverseHvps(problem, {v}, train_indices, params).front();
 }
 
 }  // namespace ftncfm::influence

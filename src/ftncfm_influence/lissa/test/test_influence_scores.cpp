@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "ftncfm_influence/base_influence.h"
+#include "ftncfm_influence/elite_selection.h"
+#include "ftncfm_influence/rank_statistics.h"
 #include "ftncfm_influence/influence_scores.h"
 #include "ftncfm_influence/influence_validation.h"
 #include "ftncfm_influence/reference_solvers.h"
@@ -34,6 +37,23 @@ void expectClose(const std::vector<double>& a, const std::vector<double>& b, dou
   double scale = 0.0;
   for (double x : b) scale = std::max(scale, std::abs(x));
   for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], tolerance * scale) << i;
+}
+
+// Fraction of a's top 5 % (one task) that is also in b's.
+double eliteOverlap(const std::vector<double>& a, const std::vector<double>& b) {
+  const std::vector<int64_t> one_task(a.size(), 0);
+  const auto ea = fi::selectElites(a, one_task, 0.05), eb = fi::selectElites(b, one_task, 0.05);
+  const std::set<int64_t> in_a(ea.begin(), ea.end());
+  size_t shared = 0;
+  for (auto e : eb) shared += in_a.count(e);
+  return static_cast<double>(shared) / static_cast<double>(ea.size());
+}
+
+fi::ScoringOptions withMethod(fi::ScoringMethod method, int64_t chunk_size = 256) {
+  fi::ScoringOptions options;
+  options.method = method;
+  options.chunk_size = chunk_size;
+  return options;
 }
 
 }  // namespace
@@ -151,4 +171,81 @@ TEST(BaseInfluence, PerTaskScoresAndElites) {
       EXPECT_EQ(r.scores[static_cast<size_t>(pos)], sorted[e]);
     }
   }
+}
+
+// The fast methods against the double-backward scores (issue 16's acceptance, on small models):
+// forward mode equal within float rounding (1e-5 of the largest score), the central difference at
+// the default step Pearson >= 0.9999 and top-5 % elite overlap >= 0.99.
+TEST(ScoringMethod, ForwardModeEqualsExact) {
+  for (const auto& s : {trained(fi::makeMlpProblem({})), trained(fi::makeConvMlpProblem({}))}) {
+    const auto u = fi::meanLossGradient(s.problem, s.validation);
+    const auto exact = fi::directionalDerivatives(s.problem, u, s.train,
+                                                  withMethod(fi::ScoringMethod::kExact, 7));
+    expectClose(fi::directionalDerivatives(s.problem, u, s.train,
+                                           withMethod(fi::ScoringMethod::kForward, 7)),
+                exact, 1e-5);
+  }
+}
+
+TEST(ScoringMethod, CentralDifferenceAgreesWithExactAndRestoresParameters) {
+  for (auto spec_seed : {0, 1}) {
+    fi::MlpSpec mlp;
+    mlp.seed = spec_seed;
+    mlp.train_samples = 400;
+    fi::ConvMlpSpec conv;
+    conv.seed = spec_seed;
+    conv.train_samples = 200;
+    for (const auto& s : {trained(fi::makeMlpProblem(mlp)), trained(fi::makeConvMlpProblem(conv))}) {
+      const auto u = fi::meanLossGradient(s.problem, s.validation) * 37.0;  // any length
+      const auto theta = fi::flatParameters(s.problem);
+      const auto exact =
+          fi::directionalDerivatives(s.problem, u, s.train, withMethod(fi::ScoringMethod::kExact));
+      const auto difference = fi::directionalDerivatives(
+          s.problem, u, s.train, withMethod(fi::ScoringMethod::kCentralDifference));
+      EXPECT_TRUE(at::equal(fi::flatParameters(s.problem), theta)) << s.description;
+      EXPECT_GE(fi::pearsonCorrelation(exact, difference), 0.9999) << s.description;
+      EXPECT_GE(eliteOverlap(exact, difference), 0.99) << s.description;
+      // A step far too large is visibly wrong: the check above can fail.
+      auto coarse = withMethod(fi::ScoringMethod::kCentralDifference);
+      coarse.relative_step = 0.5;
+      EXPECT_LT(fi::pearsonCorrelation(
+                    exact, fi::directionalDerivatives(s.problem, u, s.train, coarse)),
+                0.9999)
+          << s.description;
+    }
+  }
+}
+
+TEST(ScoringMethod, EveryMethodShardsBitwiseAndZeroDirectionScoresZero) {
+  const auto s = fi::makeConvMlpProblem({});
+  const auto u = at::randn({fi::parameterCount(s.problem)});
+  for (auto method : {fi::ScoringMethod::kExact, fi::ScoringMethod::kForward,
+                      fi::ScoringMethod::kCentralDifference}) {
+    const auto options = withMethod(method, 8);
+    const auto whole = fi::directionalDerivatives(s.problem, u, s.train, options);
+    std::vector<double> joined;
+    for (const auto& shard : fi::planShards(static_cast<int64_t>(s.train.size()), 3, 8)) {
+      std::vector<int64_t> part(s.train.begin() + shard.begin, s.train.begin() + shard.end);
+      const auto scores = fi::directionalDerivatives(s.problem, u, part, options);
+      joined.insert(joined.end(), scores.begin(), scores.end());
+    }
+    EXPECT_EQ(joined, whole) << fi::scoringMethodName(method);
+    const auto zero = fi::directionalDerivatives(s.problem, at::zeros_like(u), s.train, options);
+    EXPECT_EQ(zero, std::vector<double>(s.train.size(), 0.0)) << fi::scoringMethodName(method);
+  }
+}
+
+TEST(ScoringMethod, NamesRoundTripAndBadOptionsAreRefused) {
+  for (auto method : {fi::ScoringMethod::kExact, fi::ScoringMethod::kForward,
+                      fi::ScoringMethod::kCentralDifference}) {
+    EXPECT_EQ(fi::scoringMethodFromName(fi::scoringMethodName(method)), method);
+  }
+  EXPECT_THROW(fi::scoringMethodFromName("backward"), std::invalid_argument);
+  const auto s = fi::makeMlpProblem({});
+  const auto u = at::randn({fi::parameterCount(s.problem)});
+  auto options = withMethod(fi::ScoringMethod::kCentralDifference);
+  options.relative_step = 0.0;
+  EXPECT_THROW(fi::directionalDerivatives(s.problem, u, s.train, options), std::invalid_argument);
+  options = withMethod(fi::ScoringMethod::kForward, 0);
+  EXPECT_THROW(fi::directionalDerivatives(s.problem, u, s.train, options), std::invalid_argument);
 }

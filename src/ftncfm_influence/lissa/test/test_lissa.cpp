@@ -213,3 +213,58 @@ TEST(ConjugateGradient, MatchesExplicitSolve) {
   EXPECT_LT(cg.relative_residual, 1e-4);
   EXPECT_LT(relativeError(cg.solution, exact), 1e-3);
 }
+
+TEST(HessianVector, BatchedProductsEqualOneAtATimeBitwise) {
+  const auto s = trainedMlp();
+  const auto idx = fi::indexTensor({3, 1, 4, 15, 9, 2, 6, 5});
+  std::vector<at::Tensor> vs;
+  for (int t = 0; t < 3; ++t) vs.push_back(at::randn({fi::parameterCount(s.problem)}));
+  for (auto kind : {fi::HessianKind::kGaussNewton, fi::HessianKind::kExact}) {
+    const auto batched = fi::hessianVectorProducts(s.problem, idx, vs, kind);
+    ASSERT_EQ(batched.size(), vs.size());
+    for (size_t t = 0; t < vs.size(); ++t) {
+      EXPECT_TRUE(at::equal(batched[t], fi::hessianVectorProduct(s.problem, idx, vs[t], kind)))
+          << fi::hessianKindName(kind) << " vector " << t;
+    }
+  }
+}
+
+TEST(HessianVector, ForwardModeJvpEqualsDoubleBackward) {
+  const auto s = conv_net();
+  const auto idx = fi::indexTensor({0, 5, 7, 11});
+  const auto v = at::randn({fi::parameterCount(s.problem)});
+  const auto forward = fi::forwardJacobianVectorProduct(s.problem, idx, v);
+  const auto outputs = s.problem.predict(idx);
+  EXPECT_TRUE(at::equal(forward.outputs, outputs.detach()));
+  EXPECT_LT(relativeError(forward.jv, fi::outputJacobianVectorProduct(s.problem, outputs, v)),
+            1e-5);
+  EXPECT_FALSE(s.problem.params.front()._fw_grad(0).defined());  // the level's tangents are gone
+}
+
+TEST(Lissa, AllTasksAtOnceEqualTaskByTaskBitwise) {
+  const auto s = trainedMlp();
+  // Three "tasks": g_val of three disjoint validation groups.
+  std::vector<at::Tensor> vs;
+  for (size_t begin = 0; begin < 24; begin += 8) {
+    vs.push_back(fi::meanLossGradient(
+        s.problem, std::vector<int64_t>(s.validation.begin() + begin,
+                                        s.validation.begin() + begin + 8)));
+  }
+  fi::LissaParams p;
+  p.depth = 30;
+  p.repeats = 2;
+  p.minibatch_size = 16;
+  p.seed = 5;
+  const auto together = fi::lissaInverseHvps(s.problem, vs, s.train, p);
+  ASSERT_EQ(together.size(), vs.size());
+  for (size_t t = 0; t < vs.size(); ++t) {
+    const auto alone = fi::lissaInverseHvp(s.problem, vs[t], s.train, p);
+    EXPECT_TRUE(at::equal(together[t].solution, alone.solution)) << "task " << t;
+    EXPECT_EQ(together[t].scale, alone.scale);
+    EXPECT_EQ(together[t].residuals, alone.residuals);
+  }
+  EXPECT_FALSE(at::equal(together[0].solution, together[1].solution));  // really three tasks
+  EXPECT_THROW(fi::lissaInverseHvps(s.problem, {}, s.train, p), std::invalid_argument);
+  EXPECT_THROW(fi::lissaInverseHvps(s.problem, {vs[0], vs[1].narrow(0, 0, 3)}, s.train, p),
+               std::invalid_argument);
+}

@@ -6,6 +6,7 @@
 #include <ATen/core/Tensor.h>
 
 #include <cstdint>
+#include <vector>
 
 #include "ftncfm_influence/lissa_params.h"
 #include "ftncfm_influence/regression_problem.h"
@@ -15,9 +16,24 @@ namespace ftncfm::influence {
 // H v on the samples idx; v and the result are flat parameter vectors, the result is detached.
 at::Tensor hessianVectorProduct(const RegressionProblem& problem, const at::Tensor& idx,
                                 const at::Tensor& v, HessianKind kind);
+// H v for every v of vs on the same samples: one forward graph serves every product. Each result is
+// bitwise equal to hessianVectorProduct(problem, idx, v, kind) (the same kernels on the same
+// shapes: hessianVectorProduct is this with one vector).
+std::vector<at::Tensor> hessianVectorProducts(const RegressionProblem& problem,
+                                              const at::Tensor& idx,
+                                              const std::vector<at::Tensor>& vs, HessianKind kind);
+
+struct OutputsAndTangent {
+  at::Tensor outputs;  // F = predict(idx), detached
+  at::Tensor jv;       // [B, k]: J v, detached
+};
+// F and J v by forward-mode AD: one forward pass that carries v as the parameters' tangent, under
+// no-grad (no graph is built). Same values as outputJacobianVectorProduct up to float rounding.
+OutputsAndTangent forwardJacobianVectorProduct(const RegressionProblem& problem,
+                                               const at::Tensor& idx, const at::Tensor& v);
 
 // J v for each sample of a batch whose outputs F = predict(idx) are still attached to the graph:
-// [B, k], by the double-backward trick (J v = d/dw <J^T w, v>), never forming a per-sample
+// [B, k], by the double-backward trick (ScoringMethod::kExact) (J v = d/dw <J^T w, v>), never forming a per-sample
 // gradient.
 at::Tensor outputJacobianVectorProduct(const RegressionProblem& problem, const at::Tensor& outputs,
                                        const at::Tensor& v);

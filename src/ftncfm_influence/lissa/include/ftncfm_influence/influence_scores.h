@@ -9,19 +9,15 @@
 #include <vector>
 
 #include "ftncfm_influence/regression_problem.h"
+#include "ftncfm_influence/scoring_options.h"
 
 namespace ftncfm::influence {
 
-struct ScoringOptions {
-  // Samples per batched directional derivative. Chunk c of a list holds positions
-  // [c * chunk_size, (c + 1) * chunk_size): a shard that starts on a chunk boundary computes every
-  // chunk with the same batch layout as the whole list does, hence bitwise identical scores.
-  int64_t chunk_size = 256;
-};
-
 // g_i^T direction for every sample in indices (order kept), with g_i = grad_theta L_i and
 // L_i = (1/k)||f_i - y_i||^2: computed as (2/k) (f_i - y_i)^T (J_i direction), where J_i direction
-// comes from one double-backward pass per chunk (no per-sample gradients).
+// comes from one pass per chunk by options.method (no per-sample gradients). kCentralDifference
+// moves problem.params for the call (restored bit for bit on return, also on a throw): do not use
+// the problem from another thread meanwhile.
 std::vector<double> directionalDerivatives(const RegressionProblem& problem,
                                            const at::Tensor& direction,
                                            const std::vector<int64_t>& indices,

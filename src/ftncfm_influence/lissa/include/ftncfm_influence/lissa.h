@@ -34,4 +34,13 @@ LissaResult resolveLissaScale(const RegressionProblem& problem,
 LissaResult lissaInverseHvp(const RegressionProblem& problem, const at::Tensor& v,
                             const std::vector<int64_t>& train_indices, const LissaParams& params);
 
+// (H + d s I)^-1 v for every v of vs at once (one per task): one scale estimate shared by all, and
+// at every step one minibatch H_j applied to every vector (hessianVectorProducts). Result t is
+// bitwise equal to lissaInverseHvp(problem, vs[t], train_indices, params) (the same seed, hence the
+// same scale and minibatches), except `seconds`, which is the whole call's.
+std::vector<LissaResult> lissaInverseHvps(const RegressionProblem& problem,
+                                          const std::vector<at::Tensor>& vs,
+                                          const std::vector<int64_t>& train_indices,
+                                          const LissaParams& params);
+
 }  // namespace ftncfm::influence
