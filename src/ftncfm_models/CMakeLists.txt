@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs ftncfm_ros roscpp actionlib)
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs ftncfm_ros roscpp actionlib
+  sensor_msgs std_msgs)
 find_package(Torch REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # Torch for packages that use this one: its include dirs and plain library names (TORCH_LIBRARIES
@@ -19,7 +20,7 @@ set(torch_export_LIBRARIES torch c10)
 catkin_package(
   INCLUDE_DIRS include test_support/include
   LIBRARIES ftncfm_models ftncfm_models_ros
-  CATKIN_DEPENDS ftncfm_core ftncfm_msgs ftncfm_ros roscpp actionlib
+  CATKIN_DEPENDS ftncfm_core ftncfm_msgs ftncfm_ros roscpp actionlib sensor_msgs std_msgs
   DEPENDS torch_export)
 
 # Only policy_net.cpp, policy_model.cpp, training.cpp, guide_model.cpp and policy_export.cpp
@@ -37,7 +38,8 @@ add_library(ftncfm_models
   src/training_job.cpp
   src/feature_job.cpp
   src/guide_model.cpp
-  src/policy_export.cpp)
+  src/policy_export.cpp
+  src/observation_assembler.cpp)
 target_include_directories(ftncfm_models PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE src)
@@ -45,7 +47,7 @@ target_include_directories(ftncfm_models SYSTEM PUBLIC ${ftncfm_core_INCLUDE_DIR
 target_link_libraries(ftncfm_models PUBLIC ${ftncfm_core_LIBRARIES} ${TORCH_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json)
 
-add_library(ftncfm_models_ros src/train_node.cpp src/feature_node.cpp)
+add_library(ftncfm_models_ros src/train_node.cpp src/feature_node.cpp src/policy_node.cpp)
 target_include_directories(ftncfm_models_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(ftncfm_models_ros PUBLIC ftncfm_models ${catkin_LIBRARIES})
 add_dependencies(ftncfm_models_ros ${catkin_EXPORTED_TARGETS})
@@ -54,6 +56,9 @@ add_executable(train_node src/nodes/train_node_main.cpp)
 target_link_libraries(train_node ftncfm_models_ros)
 add_executable(feature_node src/nodes/feature_node_main.cpp)
 target_link_libraries(feature_node ftncfm_models_ros)
+# A checkpoint on live topics (closed loop with ftncfm_sim's sim_node, docs/closed_loop.md).
+add_executable(policy_node src/nodes/policy_node_main.cpp)
+target_link_libraries(policy_node ftncfm_models_ros)
 
 # Commands: training for scripts, and the training throughput bench (docs/results/train_bench.json).
 add_executable(ftncfm_train src/tools/ftncfm_train.cpp)
@@ -65,7 +70,7 @@ install(TARGETS ftncfm_models ftncfm_models_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS train_node feature_node ftncfm_train train_bench
+install(TARGETS train_node feature_node policy_node ftncfm_train train_bench
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The Python port of PolicyNet's forward, used by influence_bench (same names as the export).
 install(PROGRAMS src/tools/policy_net.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -75,11 +80,14 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   foreach(test_name test_model_parts test_policy_model test_training test_training_options
-      test_model_jobs)
+      test_model_jobs test_observation_assembler)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_include_directories(${test_name} PRIVATE test_support/include)
     target_link_libraries(${test_name} ftncfm_models gtest_main)
   endforeach()
+
+  catkin_add_gtest(test_policy_node_image test/test_policy_node_image.cpp)
+  target_link_libraries(test_policy_node_image ftncfm_models_ros gtest_main)
 
   # src/tools/policy_net.py (Python port of PolicyNet's forward) against the C++ forward.
   catkin_add_gtest(test_python_port test/test_python_port.cpp)

@@ -13,6 +13,8 @@
   <depend>ftncfm_ros</depend>
   <depend>roscpp</depend>
   <depend>actionlib</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
   <depend>libtorch-dev</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <test_depend>rosunit</test_depend>
