@@ -18,6 +18,7 @@
   <depend>geometry_msgs</depend>
   <depend>std_msgs</depend>
   <depend>tf2_msgs</depend>
+  <depend>rosgraph_msgs</depend>
   <build_depend>nlohmann-json</build_depend>
   <depend>libmujoco-dev</depend>
   <!-- ftncfm_evaluate runs trained checkpoints (ftncfm_models, LibTorch). -->

@@ -1,16 +1,11 @@
 #include "ftncfm_sim/bag_episode_writer.h"
 
 #include "ftncfm_core/bag_layout.h"
+#include "ftncfm_sim/sim_messages.h"
 
-#include <geometry_msgs/PoseStamped.h>
 #include <rosbag/bag.h>
-#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
-#include <sensor_msgs/JointState.h>
-#include <sensor_msgs/Joy.h>
-#include <std_msgs/String.h>
-#include <tf2_msgs/TFMessage.h>
 
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
@@ -20,27 +15,6 @@
 namespace ftncfm {
 namespace sim {
 namespace {
-
-constexpr const char* kWorldFrame = "world";
-constexpr const char* kCameraFrame = "camera";
-
-geometry_msgs::Pose toPose(const Pose& p) {
-  geometry_msgs::Pose pose;
-  pose.position.x = p.pos[0];
-  pose.position.y = p.pos[1];
-  pose.position.z = p.pos[2];
-  pose.orientation.w = p.quat[0];
-  pose.orientation.x = p.quat[1];
-  pose.orientation.y = p.quat[2];
-  pose.orientation.z = p.quat[3];
-  return pose;
-}
-
-std_msgs::String text(const std::string& s) {
-  std_msgs::String msg;
-  msg.data = s;
-  return msg;
-}
 
 // Connection header that makes `rosbag play` re-publish the topic latched. rosbag takes a given
 // header as the whole connection header, so it must carry the type fields too.
@@ -98,10 +72,13 @@ void BagEpisodeWriter::beginEpisode(const EpisodeHeader& header) {
   in_episode_ = true;
   last_time_ = 0.0;
   const ros::Time t(stamp(0.0));
-  bag_->write(bag_layout::kEpisodeTopic, t, text(bag_layout::episodeStartMarker(header.index)));
-  bag_->write(bag_layout::kTaskTopic, t, text(header.task), latchedStringHeader());
-  bag_->write(bag_layout::kInstructionTopic, t, text(header.instruction), latchedStringHeader());
-  bag_->write(bag_layout::kSceneSpecTopic, t, text(header.scene_spec_json), latchedStringHeader());
+  bag_->write(bag_layout::kEpisodeTopic, t,
+              textMessage(bag_layout::episodeStartMarker(header.index)));
+  bag_->write(bag_layout::kTaskTopic, t, textMessage(header.task), latchedStringHeader());
+  bag_->write(bag_layout::kInstructionTopic, t, textMessage(header.instruction),
+              latchedStringHeader());
+  bag_->write(bag_layout::kSceneSpecTopic, t, textMessage(header.scene_spec_json),
+              latchedStringHeader());
 }
 
 void BagEpisodeWriter::writeStep(const RecordedStep& step) {
@@ -135,56 +112,18 @@ void BagEpisodeWriter::writeStep(const RecordedStep& step) {
     bag_->write(bag_layout::kCompressedImageTopic, t, msg);
   }
 
-  sensor_msgs::CameraInfo info;
-  info.header = header;
-  const CameraIntrinsics& cam = episode_.camera;
-  info.width = cam.width;
-  info.height = cam.height;
-  info.distortion_model = "plumb_bob";
-  info.D = {0, 0, 0, 0, 0};
-  info.K = {cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1};
-  info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  info.P = {cam.fx, 0, cam.cx, 0, 0, cam.fy, cam.cy, 0, 0, 0, 1, 0};
-  bag_->write(bag_layout::kCameraInfoTopic, t, info);
-
-  sensor_msgs::JointState joints;
-  joints.header.stamp = t;
-  joints.name = step.joint_names;
-  joints.position = step.joint_positions;
-  joints.velocity = step.joint_velocities;
-  bag_->write(bag_layout::kJointStatesTopic, t, joints);
-
-  geometry_msgs::PoseStamped ee;
-  ee.header.stamp = t;
-  ee.header.frame_id = kWorldFrame;
-  ee.pose = toPose(step.end_effector);
-  bag_->write(bag_layout::kEndEffectorPoseTopic, t, ee);
-
-  sensor_msgs::Joy action;
-  action.header.stamp = t;
-  action.header.frame_id = kWorldFrame;
-  action.axes = step.action;
-  bag_->write(bag_layout::kActionTopic, t, action);
-
-  tf2_msgs::TFMessage tf;
-  for (const auto& [name, pose] : step.objects) {
-    geometry_msgs::TransformStamped tr;
-    tr.header.stamp = t;
-    tr.header.frame_id = kWorldFrame;
-    tr.child_frame_id = name;
-    tr.transform.translation.x = pose.pos[0];
-    tr.transform.translation.y = pose.pos[1];
-    tr.transform.translation.z = pose.pos[2];
-    tr.transform.rotation = toPose(pose).orientation;
-    tf.transforms.push_back(tr);
-  }
-  bag_->write(bag_layout::kTfTopic, t, tf);
+  bag_->write(bag_layout::kCameraInfoTopic, t, cameraInfoMessage(episode_.camera, t));
+  bag_->write(bag_layout::kJointStatesTopic, t,
+              jointStateMessage(step.joint_names, step.joint_positions, step.joint_velocities, t));
+  bag_->write(bag_layout::kEndEffectorPoseTopic, t, endEffectorMessage(step.end_effector, t));
+  bag_->write(bag_layout::kActionTopic, t, actionMessage(step.action, t));
+  bag_->write(bag_layout::kTfTopic, t, objectTransformsMessage(step.objects, t));
 }
 
 void BagEpisodeWriter::endEpisode(bool success) {
   if (!in_episode_) throw std::logic_error("endEpisode outside an episode");
   bag_->write(bag_layout::kEpisodeTopic, ros::Time(stamp(last_time_)),
-              text(bag_layout::episodeEndMarker(episode_.index, success)));
+              textMessage(bag_layout::episodeEndMarker(episode_.index, success)));
   in_episode_ = false;
   episode_start_ = stamp(last_time_) + kEpisodeGap;
 }

@@ -10,7 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ftncfm_sim/expert_policy.h"
+#include "ftncfm_sim/episode_run.h"
+#include "ftncfm_sim/step_trace.h"
 #include "ftncfm_sim/task_registry.h"
 
 namespace ftncfm {
@@ -42,26 +43,23 @@ EpisodeResult EpisodeResult::fromJsonLine(const std::string& line) {
   }
 }
 
-EpisodeResult runEpisode(SimEnv& env, Policy& policy, const StepCallback& on_step) {
+EpisodeResult runEpisode(SimEnv& env, Policy& policy, const StepCallback& on_step,
+                         int max_steps) {
   const auto start = std::chrono::steady_clock::now();
-  env.reset();
+  EpisodeRun run(env, max_steps);
   policy.reset(env.spec().instruction);
   EpisodeResult r;
   r.policy = policy.name();
   r.task = env.spec().task;
   r.seed = env.spec().seed;
-  const int cap = env.maxSteps();
-  while (r.steps < cap) {
-    const Observation obs = env.observe();
+  while (!run.done()) {
+    const Observation obs = run.observe();
     const std::vector<float> action = policy.act(obs);
-    if (on_step) on_step(r.steps, obs, action);
-    env.step(action);
-    ++r.steps;
-    if (env.success()) {
-      r.success = true;
-      break;
-    }
+    if (on_step) on_step(run.steps(), obs, action);
+    run.apply(action);
   }
+  r.steps = run.steps();
+  r.success = run.success();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -108,13 +106,8 @@ EvaluationReport evaluate(const std::string& policy_name, const PolicyFactory& f
     out.open(options.results_jsonl, std::ios::app);
     if (!out) throw std::runtime_error("cannot append to '" + options.results_jsonl + "'");
   }
-  std::ofstream trace;
-  if (!options.trace_csv.empty()) {
-    trace.open(options.trace_csv);
-    if (!trace) throw std::runtime_error("cannot write '" + options.trace_csv + "'");
-    trace << "policy,task,seed,step,ee_x,ee_y,ee_z,key_x,key_y,key_z,action_vx,action_vy,"
-             "action_vz,action_gripper,expert_vx,expert_vy,expert_vz,expert_gripper\n";
-  }
+  std::unique_ptr<StepTrace> trace;
+  if (!options.trace_csv.empty()) trace = std::make_unique<StepTrace>(options.trace_csv);
   std::unique_ptr<SimEnv> env;
   EvaluationReport report;
   report.policy = policy_name;
@@ -136,25 +129,14 @@ EvaluationReport evaluate(const std::string& policy_name, const PolicyFactory& f
           env = std::make_unique<SimEnv>(spec, options.render);
         std::unique_ptr<Policy> policy = factory(*env, seed);
         StepCallback on_step;
-        std::unique_ptr<ExpertPolicy> shadow;
-        if (trace.is_open()) {
-          // The expert keeps its phase from the states the policy visits, so its action is what
-          // a demonstrator would have done from here.
-          shadow = std::make_unique<ExpertPolicy>(env.get());
-          shadow->reset(spec.instruction);
+        if (trace) {
+          trace->beginEpisode(*env, policy_name);
           on_step = [&](int step, const Observation& obs, const std::vector<float>& action) {
-            const auto ee = env->endEffectorPose().pos;
-            const auto key = env->objectPose(spec.key_object).pos;
-            const auto expert = shadow->act(obs);
-            trace << policy_name << "," << task << "," << seed << "," << step;
-            for (double v : ee) trace << "," << v;
-            for (double v : key) trace << "," << v;
-            for (float v : action) trace << "," << v;
-            for (float v : expert) trace << "," << v;
-            trace << "\n";
+            trace->record(step, obs, action);
           };
         }
-        r = runEpisode(*env, *policy, on_step);
+        r = runEpisode(*env, *policy, on_step, options.max_steps);
+        if (trace) trace->endEpisode();
         r.policy = policy_name;
         r.policy_id = options.policy_id;
         if (out.is_open()) {

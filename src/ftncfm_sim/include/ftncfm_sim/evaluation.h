@@ -31,9 +31,11 @@ struct EpisodeResult {
   static EpisodeResult fromJsonLine(const std::string& line);  // throws naming the problem
 };
 
-// Rolls out one episode on env's current scene: reset, policy.reset(instruction), then act/step
-// until success() or the task's cap.
-EpisodeResult runEpisode(SimEnv& env, Policy& policy, const StepCallback& on_step = {});
+// Rolls out one episode on env's current scene (an EpisodeRun, episode_run.h): reset,
+// policy.reset(instruction), then act/step until success() or the cap (max_steps > 0 lowers the
+// task's cap).
+EpisodeResult runEpisode(SimEnv& env, Policy& policy, const StepCallback& on_step = {},
+                         int max_steps = 0);
 
 // Makes the policy for one episode; env is the episode's environment (experts read it).
 using PolicyFactory = std::function<std::unique_ptr<Policy>(const SimEnv& env, uint64_t seed)>;
@@ -48,10 +50,11 @@ struct EvaluationOptions {
   // the old episodes); one without an id (an older file) is taken, with a warning.
   std::string policy_id;
   RenderOptions render;
+  int max_steps = 0;  // > 0: every episode ends after at most this many steps (below the task's cap)
   bool verbose = false;  // print one line per episode to stderr
   // "" = none; else one CSV row per step of every episode run now (not of resumed ones): the
   // gripper and key object positions, the policy's action and the expert's action on the same
-  // state, to see where a policy leaves the demonstrated behaviour.
+  // state, to see where a policy leaves the demonstrated behaviour (step_trace.h).
   std::string trace_csv;
 };
 

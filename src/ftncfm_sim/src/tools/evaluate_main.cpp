@@ -4,6 +4,7 @@
 //     docs/results/sim_experts.json]
 //     [--width 128 --height 128 --backend auto|egl|osmesa|none] [--verbose]
 //     [--trace-csv FILE (per-step gripper, key object, policy and expert actions)]
+//     [--max-steps N (every episode ends after at most N steps; default: the task's cap)]
 // Policies: expert | random | checkpoint:PATH (a trained PolicyModel, TorchPolicy) |
 //   mean_action_trajectory:CACHE (replays the per-task mean action at each step over the training
 //   split of a data set cache; observation ignored).
@@ -186,6 +187,8 @@ int main(int argc, char** argv) {
         options.verbose = true;
       else if (a == "--trace-csv")
         options.trace_csv = value();
+      else if (a == "--max-steps")
+        options.max_steps = std::stoi(value());
       else
         throw std::invalid_argument("unknown option '" + a +
                                     "' (see the header of evaluate_main.cpp)");
