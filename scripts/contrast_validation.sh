@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# Stage 2 on the benchmark set with the default guide model (issue 11): writes
+# docs/results/contrast_validation.json and docs/results/contrast_bench.json from one run of
+# ftncfm_contrast. Resumable: each step is skipped when its output exists and is newer than its
+# inputs (recording, ingest, the guide, stage 1), so an interrupted run continues where it stopped.
+#   bash scripts/with-ros.sh bash scripts/contrast_validation.sh
+# Environment: FTNCFM_DATA (default data), THREADS (torch threads, default 2), STANDARD_STEPS (the
+# full-data recipe's step count the guide takes 10 % of, default 16000: development seed 42 of
+# docs/results/lab/full_data_development_lever1.json), SEED (guide and stage-1 seed, default 42).
+set -eo pipefail
+root="$(pwd)"
+data="${FTNCFM_DATA:-$root/data}"
+bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
+THREADS="${THREADS:-2}"
+STANDARD_STEPS="${STANDARD_STEPS:-16000}"
+SEED="${SEED:-42}"
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
+source "$root/scripts/pinned_kernels.sh"
+export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=17179869184}"
+log() { echo "[contrast $(date +%H:%M:%S)] $*"; }
+# fresh OUT IN...: OUT exists and is newer than every IN.
+fresh() {
+  local out="$1"
+  shift
+  [ -f "$out" ] || return 1
+  for f in "$@"; do [ "$f" -nt "$out" ] && return 1; done
+  return 0
+}
+commit="$(git -C "$root" rev-parse HEAD 2>/dev/null || echo unknown)"
+git -C "$root" diff --quiet HEAD 2>/dev/null || commit="$commit+dirty"
+
+log "1/5 benchmark demonstrations ($data/benchmark)"
+"$bin/ftncfm_sim/ftncfm_record" --set benchmark --dir "$data/benchmark"
+
+cache="$data/benchmark.ftds"
+if fresh "$cache" "$data"/benchmark/*.bag && bash "$root/scripts/dataset_cache_current.sh" "$cache"; then
+  log "2/5 ingest: $cache is current"
+else
+  log "2/5 ingest -> $cache"
+  "$bin/ftncfm_ingest/ftncfm_ingest" -o "$cache" "$data"/benchmark/*.bag >"$data/ingest.log" 2>&1
+fi
+
+guide_dir="$data/guide"
+guide="$guide_dir/policy.ckpt"
+mkdir -p "$guide_dir"
+if fresh "$guide" "$cache"; then
+  log "3/5 guide: $guide is current"
+else
+  log "3/5 guide: 10 % of $STANDARD_STEPS steps (seed $SEED) -> $guide"
+  resume=()
+  [ -f "$guide_dir/state.ckpt" ] && [ "$guide_dir/state.ckpt" -nt "$cache" ] &&
+    resume=(--resume "$guide_dir/state.ckpt")
+  "$bin/ftncfm_models/ftncfm_train" --data "$cache" --threads "$THREADS" --seed "$SEED" \
+    --guide-of "$STANDARD_STEPS" --guide-fraction 0.10 --out "$guide" \
+    --state "$guide_dir/state.ckpt" --result "$guide_dir/result.json" "${resume[@]}" \
+    >>"$guide_dir/train.log" 2>&1
+fi
+
+influence="$data/stage1/influence.json"
+if fresh "$influence" "$cache" "$guide"; then
+  log "4/5 stage 1: $influence is current"
+else
+  log "4/5 stage 1 -> $influence"
+  mkdir -p "$data/stage1"
+  "$bin/ftncfm_influence/ftncfm_influence" --data "$cache" --model "$guide" --out "$influence" \
+    --threads "$THREADS" --seed "$SEED" >"$data/stage1/influence.log" 2>&1
+fi
+
+refined="$data/stage2/refined.json"
+mkdir -p "$data/stage2"
+log "5/5 stage 2 -> $refined"
+start=$(date +%s)
+"$bin/ftncfm_contrast/ftncfm_contrast" --dataset-path "$cache" --model-path "$guide" \
+  --influence "$influence" --output-path "$refined" --threads "$THREADS" \
+  --validation-json "$data/stage2/validation.json" --bench-json "$data/stage2/bench.json" \
+  2>"$data/stage2/contrast.log"
+wall=$(($(date +%s) - start))
+# The results with what produced them (command, data set, guide, commit, load).
+/usr/bin/python3 - "$data/stage2" "$root/docs/results" "$commit" "$wall" "$cache" "$guide" \
+  "$influence" "$THREADS" <<'EOF'
+import json, os, sys
+stage2, results, commit, wall, cache, guide, influence, threads = sys.argv[1:]
+with open(os.path.join(stage2, "validation.json")) as f:
+    validation = json.load(f)
+with open(os.path.join(stage2, "bench.json")) as f:
+    bench = json.load(f)
+with open(cache, "rb") as f:
+    prefix = f.read(32)
+dataset_id = "%016x" % int.from_bytes(prefix[24:32], "little")
+provenance = {
+    "command": "bash scripts/with-ros.sh bash scripts/contrast_validation.sh",
+    "commit": commit,
+    "dataset_id": dataset_id,
+    "guide": guide,
+    "influence": influence,
+    "threads": int(threads),
+    "wall_seconds": int(wall),
+    "load_average_at_end": os.getloadavg()[0],
+}
+validation["provenance"] = provenance
+bench["provenance"] = provenance
+os.makedirs(results, exist_ok=True)
+for name, doc in (("contrast_validation.json", validation), ("contrast_bench.json", bench)):
+    with open(os.path.join(results, name), "w") as f:
+        json.dump(doc, f, indent=1, sort_keys=True)
+        f.write("\n")
+print(json.dumps(validation, indent=1))
+EOF
+log "done: docs/results/contrast_validation.json, docs/results/contrast_bench.json (${wall} s)"
