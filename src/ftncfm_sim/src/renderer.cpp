@@ -57,7 +57,17 @@ void Renderer::setModel(const mjModel* model) {
     throw std::runtime_error("offscreen framebuffer not available (" + gl_->backend() + ")");
 }
 
-Renderer::~Renderer() { freeScene(); }
+Renderer::~Renderer() {
+  // A renderer destroyed on another thread than the one that last rendered (a node's service
+  // thread, at shutdown) cannot make an EGL context current that is still current there: free the
+  // CPU-side scene and leave the GL objects to the context's own destruction; never throw here.
+  try {
+    freeScene();
+  } catch (const std::exception&) {
+    mjv_freeScene(&scene_);
+    has_scene_ = false;
+  }
+}
 
 Image Renderer::render(const mjModel* model, mjData* data) {
   gl_->makeCurrent();
