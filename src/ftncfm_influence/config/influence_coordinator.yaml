@@ -12,12 +12,15 @@ lissa:
   power_iterations: 20   # steps of the eigenvalue estimate
   power_batch_size: 256  # samples the eigenvalue estimate probes
   hessian: gauss_newton  # gauss_newton (PSD, default) or exact (double backward)
-  seed: 0                # task t uses seed + t; the goal's seed replaces it
+  seed: 0                # every task uses seed (batch_tasks), or task t seed + t; the goal's seed replaces it
+batch_tasks: true        # all tasks' s_val in one solve: shared minibatches and scale estimate, bitwise each task alone with seed
 
 # --- scoring and shards ---------------------------------------------------------------------
 chunk_size: 256          # samples per batched directional derivative: the global chunk grid
 chunks_per_shard: 4      # shard size in chunks; the layout never depends on the number of workers
 elite_fraction: 0.05     # elites: top 5 % of each task by Score_base, at least one
+scoring_method: exact    # exact | forward | central_difference (workers score exact only: the others are refused here)
+central_difference_step: 1.0e-4  # central_difference: step relative to the parameter scale
 
 # --- workers --------------------------------------------------------------------------------
 heartbeat_timeout: 5.0   # s without a heartbeat after which a worker's shard is reassigned

@@ -88,6 +88,14 @@ InfluenceJobParams InfluenceCoordinator::jobParams(
   if (goal.minibatch > 0) p.lissa.minibatch_size = goal.minibatch;
   if (goal.repeats > 0) p.lissa.repeats = goal.repeats;
   p.lissa.seed = goal.seed;
+  if (p.scoring_method != ScoringMethod::kExact) {
+    // Workers score what RequestShard tells them, and it names no method: they would score
+    // exactly and the job would mix two methods.
+    throw std::invalid_argument(std::string("scoring_method ") +
+                                scoringMethodName(p.scoring_method) +
+                                ": influence workers score only 'exact' (RequestShard carries no "
+                                "method); use the ftncfm_influence command for the others");
+  }
   return p;
 }
 

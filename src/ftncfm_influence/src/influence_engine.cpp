@@ -60,14 +60,14 @@ at::Tensor directionTensor(const std::vector<float>& values, size_t parameters, 
 
 // Chunked directional derivatives over the positions of a list (the layout score() documents).
 std::vector<double> chunkedDerivatives(const RegressionProblem& problem, const at::Tensor& direction,
-                                       const std::vector<int64_t>& indices, uint32_t chunk_size,
+                                       const std::vector<int64_t>& indices,
+                                       const influence::ScoringOptions& options,
                                        const InfluenceEngine::ChunkCallback& after_chunk) {
-  if (chunk_size == 0) throw std::invalid_argument("chunk_size must be positive");
+  if (options.chunk_size <= 0) throw std::invalid_argument("chunk_size must be positive");
+  const auto chunk_size = static_cast<size_t>(options.chunk_size);
   std::vector<double> scores;
   scores.reserve(indices.size());
   const size_t chunks = (indices.size() + chunk_size - 1) / chunk_size;
-  influence::ScoringOptions options;
-  options.chunk_size = chunk_size;
   for (size_t c = 0; c < chunks; ++c) {
     const size_t begin = c * chunk_size;
     const size_t end = std::min(indices.size(), begin + chunk_size);
@@ -85,36 +85,60 @@ std::vector<double> chunkedDerivatives(const RegressionProblem& problem, const a
 TaskSolution InfluenceEngine::solveTask(const std::string& task,
                                         const std::vector<size_t>& validation,
                                         const LissaParams& settings, uint64_t seed) const {
-  if (validation.empty()) {
-    throw std::invalid_argument("task '" + task + "' has no validation samples: s_val needs them");
+  return solveTasks({{task, validation}}, settings, seed).front();
+}
+
+std::vector<TaskSolution> InfluenceEngine::solveTasks(const std::vector<TaskValidation>& tasks,
+                                                      const LissaParams& settings,
+                                                      uint64_t seed) const {
+  std::vector<at::Tensor> g_vals;
+  for (const auto& t : tasks) {
+    if (t.validation.empty()) {
+      throw std::invalid_argument("task '" + t.task +
+                                  "' has no validation samples: s_val needs them");
+    }
+    const std::vector<int64_t> val(t.validation.begin(), t.validation.end());
+    g_vals.push_back(influence::meanLossGradient(impl_->problem, val));
   }
-  const std::vector<int64_t> val(validation.begin(), validation.end());
-  const auto g_val = influence::meanLossGradient(impl_->problem, val);
-  const auto lissa =
-      influence::lissaInverseHvp(impl_->problem, g_val, impl_->train, withSeed(settings, seed));
-  TaskSolution out;
-  out.task = task;
-  const auto s_val = lissa.solution.detach().to(at::kFloat).contiguous();
-  out.s_val.assign(s_val.data_ptr<float>(), s_val.data_ptr<float>() + s_val.numel());
-  out.validation_samples = validation.size();
-  out.scale = lissa.scale;
-  out.damping = lissa.damping;
-  out.effective_damping = lissa.effective_damping;
-  out.lambda_max = lissa.lambda_max;
-  if (!lissa.residuals.empty() && !lissa.residuals.back().empty()) {
-    out.final_residual = lissa.residuals.back().back();
+  const auto solved =
+      influence::lissaInverseHvps(impl_->problem, g_vals, impl_->train, withSeed(settings, seed));
+  std::vector<TaskSolution> out;
+  for (size_t t = 0; t < tasks.size(); ++t) {
+    const auto& lissa = solved[t];
+    TaskSolution solution;
+    solution.task = tasks[t].task;
+    const auto s_val = lissa.solution.detach().to(at::kFloat).contiguous();
+    solution.s_val.assign(s_val.data_ptr<float>(), s_val.data_ptr<float>() + s_val.numel());
+    solution.validation_samples = tasks[t].validation.size();
+    solution.scale = lissa.scale;
+    solution.damping = lissa.damping;
+    solution.effective_damping = lissa.effective_damping;
+    solution.lambda_max = lissa.lambda_max;
+    if (!lissa.residuals.empty() && !lissa.residuals.back().empty()) {
+      solution.final_residual = lissa.residuals.back().back();
+    }
+    solution.seconds = lissa.seconds;
+    out.push_back(std::move(solution));
   }
-  out.seconds = lissa.seconds;
   return out;
 }
 
 std::vector<double> InfluenceEngine::score(const std::vector<uint32_t>& samples,
                                            const std::vector<float>& s_val, uint32_t chunk_size,
                                            const ChunkCallback& after_chunk) const {
+  influence::ScoringOptions options;
+  options.chunk_size = chunk_size;
+  return score(samples, s_val, options, after_chunk);
+}
+
+std::vector<double> InfluenceEngine::score(const std::vector<uint32_t>& samples,
+                                           const std::vector<float>& s_val,
+                                           const ScoringOptions& options,
+                                           const ChunkCallback& after_chunk) const {
   const auto direction = directionTensor(s_val, parameterCount(),
                                          impl_->problem.params.front().scalar_type(), "s_val");
   const std::vector<int64_t> indices(samples.begin(), samples.end());
-  return chunkedDerivatives(impl_->problem, direction, indices, chunk_size, after_chunk);
+  return chunkedDerivatives(impl_->problem, direction, indices, options, after_chunk);
 }
 
 std::vector<float> InfluenceEngine::meanGradient(const std::vector<size_t>& samples) const {
@@ -143,7 +167,9 @@ std::vector<double> InfluenceEngine::scoreSamples(const std::vector<Sample>& sam
   const auto problem = makePolicyProblem(impl_->model, extra);
   std::vector<int64_t> indices(samples.size());
   for (size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<int64_t>(i);
-  return chunkedDerivatives(problem, d, indices, chunk_size, {});
+  influence::ScoringOptions options;
+  options.chunk_size = chunk_size;
+  return chunkedDerivatives(problem, d, indices, options, {});
 }
 
 }  // namespace ftncfm::influence

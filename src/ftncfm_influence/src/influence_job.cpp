@@ -22,6 +22,9 @@ void InfluenceJobParams::validateOptions() const {
     throw std::invalid_argument("elite_fraction must be in (0, 1]");
   }
   if (!(heartbeat_timeout > 0)) throw std::invalid_argument("heartbeat_timeout must be positive");
+  if (!(central_difference_step > 0 && central_difference_step < 1)) {
+    throw std::invalid_argument("central_difference_step must be in (0, 1)");
+  }
   if (lissa.depth <= 0) throw std::invalid_argument("lissa depth must be positive");
   if (lissa.minibatch_size <= 0) throw std::invalid_argument("lissa minibatch_size must be > 0");
   if (lissa.repeats <= 0) throw std::invalid_argument("lissa repeats must be positive");
@@ -34,6 +37,14 @@ void InfluenceJobParams::validateOptions() const {
   if (lissa.power_batch_size <= 0) {
     throw std::invalid_argument("lissa power_batch_size must be positive");
   }
+}
+
+ScoringOptions InfluenceJobParams::scoringOptions() const {
+  ScoringOptions options;
+  options.chunk_size = chunk_size;
+  options.method = scoring_method;
+  options.relative_step = central_difference_step;
+  return options;
 }
 
 InfluenceScoringJob::InfluenceScoringJob(const InfluenceJobParams& params,
@@ -73,29 +84,38 @@ InfluenceScoringJob::InfluenceScoringJob(const InfluenceJobParams& params,
     names.assign(wanted.begin(), wanted.end());
   }
 
-  EtaEstimator eta;
-  eta.start();
-  for (size_t t = 0; t < names.size(); ++t) {
-    report("s_val", t, names.size(), eta.etaSeconds(t, names.size()));
-    std::vector<size_t> validation;
+  std::vector<InfluenceEngine::TaskValidation> validations;
+  for (const auto& name : names) {
+    InfluenceEngine::TaskValidation task{name, {}};
     for (size_t i : data.validation_indices) {
-      if (data.samples[i].task == names[t]) validation.push_back(i);
+      if (data.samples[i].task == name) task.validation.push_back(i);
     }
     std::vector<uint32_t> scored;
     for (size_t i : data.train_indices) {
-      if (data.samples[i].task == names[t]) scored.push_back(static_cast<uint32_t>(i));
+      if (data.samples[i].task == name) scored.push_back(static_cast<uint32_t>(i));
     }
-    if (validation.empty()) {
-      throw std::invalid_argument("task '" + names[t] + "' has no validation samples in " +
+    if (task.validation.empty()) {
+      throw std::invalid_argument("task '" + name + "' has no validation samples in " +
                                   params_.dataset_path + ": s_val is the mean over them");
     }
-    TaskSolution solution =
-        engine_->solveTask(names[t], validation, params_.lissa, params_.lissa.seed + t);
-    solution.scored_samples = scored.size();
-    tasks_.push_back(std::move(solution));
+    validations.push_back(std::move(task));
     scored_.push_back(std::move(scored));
-    cancel.throwIfCancelled();
   }
+  if (params_.batch_tasks) {
+    report("s_val", 0, names.size(), -1);
+    tasks_ = engine_->solveTasks(validations, params_.lissa, params_.lissa.seed);
+  } else {
+    EtaEstimator eta;
+    eta.start();
+    for (size_t t = 0; t < validations.size(); ++t) {
+      report("s_val", t, names.size(), eta.etaSeconds(t, names.size()));
+      tasks_.push_back(engine_->solveTask(validations[t].task, validations[t].validation,
+                                          params_.lissa, params_.lissa.seed + t));
+      cancel.throwIfCancelled();
+    }
+  }
+  for (size_t t = 0; t < tasks_.size(); ++t) tasks_[t].scored_samples = scored_[t].size();
+  cancel.throwIfCancelled();
   report("s_val", names.size(), names.size(), 0);
 
   const uint32_t shard_len = params_.chunk_size * params_.chunks_per_shard;
@@ -144,7 +164,7 @@ bool InfluenceScoringJob::acceptResult(uint32_t shard, const std::vector<double>
 std::vector<double> InfluenceScoringJob::scoreShard(
     uint32_t shard, const InfluenceEngine::ChunkCallback& after_chunk) const {
   const ScoringShard& s = shards_.at(shard);
-  return engine_->score(s.samples, tasks_[s.task].s_val, params_.chunk_size, after_chunk);
+  return engine_->score(s.samples, tasks_[s.task].s_val, params_.scoringOptions(), after_chunk);
 }
 
 void InfluenceScoringJob::scoreAllLocally(const std::string& worker, const CancelToken& cancel,

@@ -43,6 +43,11 @@ const std::map<std::string, Setter>& setters() {
       {"chunks_per_shard", [](auto& p, const auto& v) { p.chunks_per_shard = count(v); }},
       {"elite_fraction", [](auto& p, const auto& v) { p.elite_fraction = number(v); }},
       {"heartbeat_timeout", [](auto& p, const auto& v) { p.heartbeat_timeout = number(v); }},
+      {"batch_tasks", [](auto& p, const auto& v) { p.batch_tasks = parseBoolean(v); }},
+      {"scoring_method",
+       [](auto& p, const auto& v) { p.scoring_method = scoringMethodFromName(v); }},
+      {"central_difference_step",
+       [](auto& p, const auto& v) { p.central_difference_step = number(v); }},
   };
   return table;
 }

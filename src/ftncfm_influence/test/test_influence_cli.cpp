@@ -54,6 +54,12 @@ TEST(InfluenceOptions, EveryNameSetsItsFieldAndBadValuesNameTheOption) {
   setInfluenceOption(p, "chunk_size", {"16"});
   setInfluenceOption(p, "elite_fraction", {"0.1"});
   setInfluenceOption(p, "tasks", {"a", "b"});
+  setInfluenceOption(p, "batch_tasks", {"false"});
+  setInfluenceOption(p, "scoring_method", {"central_difference"});
+  setInfluenceOption(p, "central_difference_step", {"1e-3"});
+  EXPECT_FALSE(p.batch_tasks);
+  EXPECT_EQ(p.scoring_method, ScoringMethod::kCentralDifference);
+  EXPECT_DOUBLE_EQ(p.central_difference_step, 1e-3);
   EXPECT_EQ(p.lissa.depth, 12);
   EXPECT_EQ(p.lissa.hessian, HessianKind::kExact);
   EXPECT_EQ(p.lissa.seed, 7u);
@@ -62,7 +68,10 @@ TEST(InfluenceOptions, EveryNameSetsItsFieldAndBadValuesNameTheOption) {
   EXPECT_EQ(p.tasks, (std::vector<std::string>{"a", "b"}));
   for (const std::string& name : influenceOptionNames()) {
     InfluenceJobParams scratch;
-    const std::string value = name == "lissa/hessian" ? "gauss_newton" : "1";
+    const std::string value = name == "lissa/hessian"    ? "gauss_newton"
+                              : name == "scoring_method" ? "forward"
+                              : name == "batch_tasks"    ? "false"
+                                                         : "1";
     EXPECT_NO_THROW(setInfluenceOption(scratch, name, {value})) << name;
   }
   try {

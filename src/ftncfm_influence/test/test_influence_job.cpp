@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -12,6 +13,7 @@
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_influence/influence_job.h"
+#include "ftncfm_influence/influence_options.h"
 #include "influence_test_data.h"
 
 namespace ftncfm::influence {
@@ -162,6 +164,62 @@ TEST_F(InfluenceJobTest, BadRequestsAreClearErrors) {
   EXPECT_THROW(job.acceptResult(0, {1.0}, "a"), std::invalid_argument);  // wrong size
   EXPECT_THROW(job.acceptResult(99, {}, "a"), std::invalid_argument);
   EXPECT_THROW(job.results(0), std::logic_error);
+}
+
+// issue 16: all tasks' s_val in one solve equal each task solved alone with the same seed (bitwise);
+// per-task seeds (batch_tasks false) are the other, earlier layout.
+TEST_F(InfluenceJobTest, BatchedSvalEqualsTaskByTask) {
+  const auto params = test::tinyJobParams(files_);
+  ASSERT_TRUE(params.batch_tasks);
+  const InfluenceScoringJob batched(params, {}, CancelToken());
+  const InfluenceEngine& engine = batched.engine();
+  const Dataset& data = engine.dataset();
+  ASSERT_EQ(batched.tasks().size(), 2u);
+  for (const TaskSolution& solved : batched.tasks()) {
+    std::vector<size_t> validation;
+    for (size_t i : data.validation_indices) {
+      if (data.samples[i].task == solved.task) validation.push_back(i);
+    }
+    const TaskSolution alone =
+        engine.solveTask(solved.task, validation, params.lissa, params.lissa.seed);
+    EXPECT_EQ(solved.s_val, alone.s_val) << solved.task;  // bitwise
+    EXPECT_EQ(solved.scale, alone.scale);
+    EXPECT_EQ(solved.final_residual, alone.final_residual);
+  }
+  EXPECT_NE(batched.tasks()[0].s_val, batched.tasks()[1].s_val);
+
+  auto per_task = params;
+  setInfluenceOption(per_task, "batch_tasks", {"false"});
+  const InfluenceScoringJob separate(per_task, {}, CancelToken());
+  EXPECT_EQ(separate.tasks()[0].s_val, batched.tasks()[0].s_val);  // task 0: seed + 0
+  EXPECT_NE(separate.tasks()[1].s_val, batched.tasks()[1].s_val);  // task 1: seed + 1
+}
+
+TEST_F(InfluenceJobTest, ScoringMethodOptionReachesTheScores) {
+  auto params = test::tinyJobParams(files_);
+  InfluenceScoringJob exact(params, {}, CancelToken());
+  exact.scoreAllLocally("local", CancelToken());
+  const auto reference = scoresOf(exact.results(0.0));
+  double largest = 0.0;
+  for (double x : reference) largest = std::max(largest, std::abs(x));
+  ASSERT_GT(largest, 0.0);
+  for (const char* method : {"forward", "central_difference"}) {
+    setInfluenceOption(params, "scoring_method", {method});
+    InfluenceScoringJob job(params, {}, CancelToken());
+    job.scoreAllLocally("local", CancelToken());
+    const auto scores = scoresOf(job.results(0.0));
+    ASSERT_EQ(scores.size(), reference.size());
+    EXPECT_NE(scores, reference) << method;  // another computation ...
+    // ... the same scores: forward mode to float rounding, the difference to its step (on this
+    // untrained ReLU net one sample's step crosses a kink: 1.3 % of its score).
+    const double tolerance = std::string(method) == "forward" ? 1e-5 : 2e-2;
+    for (size_t i = 0; i < scores.size(); ++i) {
+      EXPECT_NEAR(scores[i], reference[i], tolerance * largest) << method << " " << i;
+    }
+  }
+  EXPECT_THROW(setInfluenceOption(params, "scoring_method", {"backward"}), std::invalid_argument);
+  setInfluenceOption(params, "central_difference_step", {"0"});
+  EXPECT_THROW(params.validateOptions(), std::invalid_argument);
 }
 
 TEST_F(InfluenceJobTest, BlobCacheVerifiesWhatItFetches) {

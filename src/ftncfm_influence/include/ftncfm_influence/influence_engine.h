@@ -13,6 +13,7 @@
 
 #include "ftncfm_core/dataset.h"
 #include "ftncfm_influence/lissa_params.h"
+#include "ftncfm_influence/scoring_options.h"
 
 namespace ftncfm::influence {
 
@@ -47,6 +48,16 @@ class InfluenceEngine {
   TaskSolution solveTask(const std::string& task, const std::vector<size_t>& validation,
                          const LissaParams& settings, uint64_t seed) const;
 
+  // Every task's s_val at once (lissaInverseHvps): one scale estimate, one minibatch per step for
+  // all tasks. Solution t is bitwise equal to solveTask(tasks[t].task, tasks[t].validation,
+  // settings, seed) but for `seconds` (the whole call's, the same in every solution).
+  struct TaskValidation {
+    std::string task;
+    std::vector<size_t> validation;  // data set indices
+  };
+  std::vector<TaskSolution> solveTasks(const std::vector<TaskValidation>& tasks,
+                                       const LissaParams& settings, uint64_t seed) const;
+
   // Called after every chunk with (chunks done, chunks total); may throw to stop (cancel).
   using ChunkCallback = std::function<void(size_t, size_t)>;
   // Score_base = g_i^T s_val for `samples` (data set indices), in chunks of chunk_size positions
@@ -54,6 +65,10 @@ class InfluenceEngine {
   // bit-identical scores to the longer list.
   std::vector<double> score(const std::vector<uint32_t>& samples, const std::vector<float>& s_val,
                             uint32_t chunk_size, const ChunkCallback& after_chunk = {}) const;
+  // The same by options.method (ScoringMethod::kExact: the call above).
+  std::vector<double> score(const std::vector<uint32_t>& samples, const std::vector<float>& s_val,
+                            const ScoringOptions& options,
+                            const ChunkCallback& after_chunk = {}) const;
 
   // Stage 2: g_test, the flat mean loss gradient over `samples` (data set indices; a task's
   // validation samples), in the model's parameter order.

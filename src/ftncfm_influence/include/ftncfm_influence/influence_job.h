@@ -28,11 +28,23 @@ struct InfluenceJobParams {
   uint32_t chunks_per_shard = 4;   // shard size in chunks (the unit of work a worker takes)
   double elite_fraction = 0.05;    // top fraction per task, at least one
   double heartbeat_timeout = 5.0;  // seconds; see ShardScheduler
+  // true: every task's s_val in one solve on shared minibatches (InfluenceEngine::solveTasks), each
+  // task with seed lissa.seed: bitwise what solving that task alone with lissa.seed gives, with one
+  // scale estimate and one forward graph per step for all tasks. false: one task at a time with
+  // seed lissa.seed + task position (independent minibatch draws per task, the earlier layout).
+  bool batch_tasks = true;
+  // How Score_base is computed (ScoringOptions: method, relative_step) by scoreShard (the
+  // ftncfm_influence command). RequestShard carries no method yet, so influence workers score
+  // exactly and the coordinator refuses any other method.
+  ScoringMethod scoring_method = ScoringMethod::kExact;
+  double central_difference_step = ScoringOptions{}.relative_step;
 
   // Throws std::invalid_argument naming the bad field: validateOptions() and the paths.
   void validate() const;
   // Every field but the paths (for defaults read before a goal names the files).
   void validateOptions() const;
+  // chunk_size, scoring_method and central_difference_step as the scorer takes them.
+  ScoringOptions scoringOptions() const;
 };
 
 // A file the job serves to workers.
