@@ -23,6 +23,8 @@ catkin_package(
 add_library(ftncfm_ingest
   src/bag_ingest.cpp
   src/serialized_bounds.cpp
+  src/message_definition.cpp
+  src/numeric_field_reader.cpp
   src/episode_assembly.cpp
   src/object_pose_buffer.cpp
   src/image_decode.cpp
@@ -65,7 +67,7 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   foreach(test_name test_ingest_parts test_bag_ingest test_sample_bag_writer
-      test_serialized_bounds)
+      test_serialized_bounds test_numeric_field_reader)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     # The tests encode images themselves (cv::imencode) to feed the decoder.
     target_include_directories(${test_name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

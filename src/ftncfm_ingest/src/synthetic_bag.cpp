@@ -2,6 +2,7 @@
 
 #include "ftncfm_core/bag_layout.h"
 
+#include <geometry_msgs/TwistStamped.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
@@ -140,26 +141,105 @@ geometry_msgs::TransformStamped transform(const std::string& parent, const Objec
   return tr;
 }
 
-// The message's bytes as recorded, except the name array's count (right after the header), which
-// claims 2^30 entries: what a damaged recording looks like to a decoder.
-void writeWithCorruptNameCount(rosbag::Bag& bag, const std::string& topic, const ros::Time& t,
-                               const sensor_msgs::JointState& js) {
-  std::vector<uint8_t> bytes(ros::serialization::serializationLength(js));
-  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
-  ros::serialization::serialize(out, js);
-  const size_t count_at = 4 + 8 + 4 + js.header.frame_id.size();  // seq, stamp, frame_id
-  const uint32_t huge = 1u << 30;
-  std::memcpy(bytes.data() + count_at, &huge, 4);
+// Any type's serialized bytes, written with its definition as its recorder would.
+void writeBytes(rosbag::Bag& bag, const std::string& topic, const ros::Time& t,
+                const std::string& datatype, const std::string& md5,
+                const std::string& definition, std::vector<uint8_t> bytes) {
   topic_tools::ShapeShifter raw;
-  raw.morph(ros::message_traits::MD5Sum<sensor_msgs::JointState>::value(),
-            ros::message_traits::DataType<sensor_msgs::JointState>::value(),
-            ros::message_traits::Definition<sensor_msgs::JointState>::value(), "");
+  raw.morph(md5, datatype, definition, "");
   ros::serialization::IStream in(bytes.data(), static_cast<uint32_t>(bytes.size()));
   raw.read(in);
   bag.write(topic, t, raw);
 }
 
+template <typename M>
+std::vector<uint8_t> serialized(const M& msg) {
+  std::vector<uint8_t> bytes(ros::serialization::serializationLength(msg));
+  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  ros::serialization::serialize(out, msg);
+  return bytes;
+}
+
+// The message's bytes as recorded, except the name array's count (right after the header), which
+// claims 2^30 entries: what a damaged recording looks like to a decoder.
+void writeWithCorruptNameCount(rosbag::Bag& bag, const std::string& topic, const ros::Time& t,
+                               const sensor_msgs::JointState& js) {
+  std::vector<uint8_t> bytes = serialized(js);
+  const size_t count_at = 4 + 8 + 4 + js.header.frame_id.size();  // seq, stamp, frame_id
+  const uint32_t huge = 1u << 30;
+  std::memcpy(bytes.data() + count_at, &huge, 4);
+  writeBytes(bag, topic, t, ros::message_traits::DataType<sensor_msgs::JointState>::value(),
+             ros::message_traits::MD5Sum<sensor_msgs::JointState>::value(),
+             ros::message_traits::Definition<sensor_msgs::JointState>::value(), std::move(bytes));
+}
+
+template <typename T>
+void append(std::vector<uint8_t>& out, T value) {
+  const auto* p = reinterpret_cast<const uint8_t*>(&value);  // little-endian, as ROS 1 writes
+  out.insert(out.end(), p, p + sizeof(T));
+}
+
+void appendPositions(std::vector<uint8_t>& out, const std::vector<double>& positions) {
+  append<uint32_t>(out, static_cast<uint32_t>(positions.size()));  // positions
+  for (double x : positions) append(out, x);
+  for (int empty = 0; empty < 3; ++empty) append<uint32_t>(out, 0);  // velocities, accel., effort
+  append<int32_t>(out, 0);                                           // time_from_start
+  append<int32_t>(out, 0);
+}
+
 }  // namespace
+
+const char* const kControllerStateType = "control_msgs/JointTrajectoryControllerState";
+
+const std::string& controllerStateDefinition() {
+  static const std::string text =
+      std::string("Header header\n"
+                  "string[] joint_names\n"
+                  "trajectory_msgs/JointTrajectoryPoint desired\n"
+                  "trajectory_msgs/JointTrajectoryPoint actual\n"
+                  "trajectory_msgs/JointTrajectoryPoint error  # Redundant, but useful\n"
+                  "\n"
+                  "================================================================================\n"
+                  "MSG: std_msgs/Header\n") +
+      ros::message_traits::Definition<std_msgs::Header>::value() +
+      "\n================================================================================\n"
+      "MSG: trajectory_msgs/JointTrajectoryPoint\n"
+      "# Each trajectory point specifies either positions[, velocities[, accelerations]]\n"
+      "# or positions[, effort] for the trajectory to be executed.\n"
+      "float64[] positions\n"
+      "float64[] velocities\n"
+      "float64[] accelerations\n"
+      "float64[] effort\n"
+      "duration time_from_start\n";
+  return text;
+}
+
+std::vector<uint8_t> serializeControllerState(const ControllerState& state) {
+  if (state.desired.size() != state.actual.size()) {
+    throw std::invalid_argument("controller state: desired and actual differ in length");
+  }
+  std_msgs::Header header;
+  header.stamp = ros::Time(state.stamp_s);
+  header.frame_id = "base_link";
+  std::vector<uint8_t> out = serialized(header);
+  append<uint32_t>(out, static_cast<uint32_t>(state.joint_names.size()));
+  for (const auto& name : state.joint_names) {
+    append<uint32_t>(out, static_cast<uint32_t>(name.size()));
+    out.insert(out.end(), name.begin(), name.end());
+  }
+  std::vector<double> error(state.actual.size());
+  for (size_t i = 0; i < error.size(); ++i) error[i] = state.desired[i] - state.actual[i];
+  appendPositions(out, state.desired);
+  appendPositions(out, state.actual);
+  appendPositions(out, error);
+  return out;
+}
+
+void SyntheticBagWriter::writeRaw(const std::string& topic, double t, const std::string& datatype,
+                                  const std::string& md5, const std::string& definition,
+                                  const std::vector<uint8_t>& bytes) {
+  writeBytes(impl_->bag, topic, ros::Time(t), datatype, md5, definition, bytes);
+}
 
 void SyntheticBagWriter::write(const SyntheticEpisode& e) {
   if (!e.tf_objects.empty() && e.tf_every == 0) {
@@ -190,7 +270,20 @@ void SyntheticBagWriter::write(const SyntheticEpisode& e) {
       bag.write(bag_layout::kCompressedImageTopic, t, image);
     }
     size_t joint = 0;
+    if (!e.controller_state_topic.empty()) {
+      ControllerState state;
+      state.stamp_s = t.toSec();
+      state.joint_names = e.joint_topics.at(0).second;
+      for (size_t j = 0; j < state.joint_names.size(); ++j) {
+        state.actual.push_back(syntheticJoint(j, step));
+        state.desired.push_back(state.actual.back() + 1.0);
+      }
+      writeBytes(bag, e.controller_state_topic, t, kControllerStateType,
+                 "10817c60c2486ef6b33e97dcd87f4474", controllerStateDefinition(),
+                 serializeControllerState(state));
+    }
     for (const auto& [topic, names] : e.joint_topics) {
+      if (!e.controller_state_topic.empty()) break;
       sensor_msgs::JointState js;
       js.header.stamp = s == e.backwards_stamp_step ? t - ros::Duration(0.5) : t;
       for (const auto& name : names) {
@@ -221,7 +314,16 @@ void SyntheticBagWriter::write(const SyntheticEpisode& e) {
       }
       bag.write(bag_layout::kTfTopic, t, tf);
     }
-    if (e.action) {
+    if (e.action && e.twist_action) {
+      const std::vector<float> a = syntheticAction(step);
+      geometry_msgs::TwistStamped twist;
+      twist.header = header;
+      twist.twist.linear.x = a[0];
+      twist.twist.linear.y = a[1];
+      twist.twist.linear.z = a[2];
+      twist.twist.angular.z = a[3];
+      bag.write(bag_layout::kActionTopic, t, twist);
+    } else if (e.action) {
       sensor_msgs::Joy joy;
       joy.header = header;
       joy.axes = syntheticAction(step);

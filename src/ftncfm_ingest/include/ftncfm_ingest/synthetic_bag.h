@@ -27,6 +27,12 @@ struct SyntheticEpisode {
   std::vector<std::pair<std::string, std::vector<std::string>>> joint_topics = {
       {bag_layout::kJointStatesTopic, {"j0", "j1"}}};
   bool action = true;  // sensor_msgs/Joy on /action, axes = syntheticAction()
+  // Non-empty: the state goes out as control_msgs/JointTrajectoryControllerState (a type not
+  // installed here; hand-serialized with its definition) on this topic instead of JointState:
+  // the first joint topic's names, actual.positions = syntheticJoint, desired = actual + 1.
+  std::string controller_state_topic;
+  // The action as geometry_msgs/TwistStamped: linear = syntheticAction()[0..2], angular.z = [3].
+  bool twist_action = false;
   std::string instruction = "push the red cube left of the bowl";  // "" = none
   std::string task;                                                // "" = no /task message
   std::string scene_spec;                                          // "" = no /scene_spec message
@@ -57,6 +63,17 @@ void syntheticColor(uint32_t step, uint8_t rgb[3]);  // the uniform color of ste
 // constant rate, so tf2's interpolation (linear, slerp) between stamps gives it exactly.
 ObjectPose syntheticObjectPose(const std::string& name, size_t object, uint32_t step);
 
+// control_msgs/JointTrajectoryControllerState as an arm controller records it (Debian has no
+// control_msgs): its type, MD5 and full definition text, and its serialization.
+struct ControllerState {
+  double stamp_s = 0.0;
+  std::vector<std::string> joint_names;
+  std::vector<double> desired, actual;  // positions; error = desired - actual
+};
+extern const char* const kControllerStateType;
+const std::string& controllerStateDefinition();
+std::vector<uint8_t> serializeControllerState(const ControllerState& state);
+
 class SyntheticBagWriter {
  public:
   // compression: "none", "bz2" or "lz4".
@@ -65,6 +82,10 @@ class SyntheticBagWriter {
   void write(const SyntheticEpisode& episode);
   // A std_msgs/String on any topic at time t (e.g. a marker or instruction out of order).
   void writeString(const std::string& topic, double t, const std::string& text);
+  // A message of any type as bytes with its definition, as a recorder of that type would.
+  void writeRaw(const std::string& topic, double t, const std::string& datatype,
+                const std::string& md5, const std::string& definition,
+                const std::vector<uint8_t>& bytes);
   uint64_t bytes() const;  // bytes written so far (approximate until close)
   void close();
 
