@@ -5,8 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs
-  geometry_msgs tf2 tf2_msgs topic_tools)
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs ftncfm_ros actionlib roscpp rosbag sensor_msgs std_msgs
+  geometry_msgs tf2 tf2_msgs topic_tools std_srvs)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -16,12 +16,13 @@ find_package(nlohmann_json 3 REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ftncfm_ingest ftncfm_ingest_ros
-  CATKIN_DEPENDS ftncfm_core ftncfm_ros roscpp rosbag sensor_msgs std_msgs geometry_msgs tf2 tf2_msgs
-    topic_tools
+  CATKIN_DEPENDS ftncfm_core ftncfm_msgs ftncfm_ros actionlib roscpp rosbag sensor_msgs std_msgs geometry_msgs tf2 tf2_msgs
+    topic_tools std_srvs
   DEPENDS OpenCV)
 
 add_library(ftncfm_ingest
   src/bag_ingest.cpp
+  src/bag_paths.cpp
   src/serialized_bounds.cpp
   src/message_definition.cpp
   src/numeric_field_reader.cpp
@@ -42,7 +43,8 @@ target_link_libraries(ftncfm_ingest PUBLIC ${catkin_LIBRARIES}
   PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 add_dependencies(ftncfm_ingest ${catkin_EXPORTED_TARGETS})
 
-add_library(ftncfm_ingest_ros src/ingest_params_ros.cpp src/ingest_node.cpp)
+add_library(ftncfm_ingest_ros src/ingest_params_ros.cpp src/ingest_node.cpp
+  src/live_recorder.cpp)
 target_link_libraries(ftncfm_ingest_ros PUBLIC ftncfm_ingest ${catkin_LIBRARIES})
 
 add_executable(ingest_node src/nodes/ingest_node_main.cpp)
@@ -81,4 +83,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_ingest_defaults PRIVATE
                              INGEST_CLI="$<TARGET_FILE:ftncfm_ingest_cli>")
   add_dependencies(test_ingest_defaults ftncfm_ingest_cli)
+
+  # Live mode: rosbag play --clock into the node equals the file ingest (idle timeout, service).
+  add_rostest_gtest(test_live_replay test/live_replay.test test/test_live_replay.cpp)
+  target_link_libraries(test_live_replay ftncfm_ingest)
+  add_rostest(test/live_replay_finish.test DEPENDENCIES test_live_replay)
 endif()

@@ -9,7 +9,10 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>ftncfm_core</depend>
+  <depend>ftncfm_msgs</depend>
   <depend>ftncfm_ros</depend>
+  <!-- the IngestBags action (~serve_action) -->
+  <depend>actionlib</depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>
   <!-- ShapeShifter: the synthetic bag writer records a damaged message for the fault tests -->
@@ -20,6 +23,8 @@
   <depend>geometry_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_msgs</depend>
+  <!-- live mode: ~finish_recording -->
+  <depend>std_srvs</depend>
   <depend>opencv</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <test_depend>rosunit</test_depend>

@@ -5,13 +5,18 @@
 bag_paths: []                      # list of bag files, any number, read in this order
 cache_path: data/dataset.ftds      # node only: where the data set cache is written
 keep_alive: false                  # node only: stay up after the ingest (status stays latched)
+mode: files                        # node only: files (read bag_paths) | live (record the topics below, then ingest the recording)
+live_bag: data/live.bag            # node only, live: the recording; its basename is the samples' bag id (as in file mode)
+idle_timeout_s: 5.0                # node only, live: wall s without a message (after the first) that end the recording; 0 = only ~finish_recording
+live_queue_size: 1000              # node only, live: subscriber queue per topic (messages)
+serve_action: false                # node only: true = no run at start; serve the IngestBags action ~ingest_bags until shutdown
 
 # --- topics ("" = not recorded) -------------------------------------------------------------
 image_topic: /camera/image_raw                        # sensor_msgs/Image (rgb8, bgr8, rgba8, bgra8, mono8)
 compressed_image_topic: /camera/image_raw/compressed  # sensor_msgs/CompressedImage, used when no raw image
 joint_state_topics: [/joint_states]                   # sensor_msgs/JointState publishers, merged by joint name
-action_topic: /action                                 # sensor_msgs/Joy (axes) or std_msgs/Float{32,64}MultiArray
-instruction_topic: /instruction                       # std_msgs/String, required
+action_topic: /action                                 # sensor_msgs/Joy (axes), std_msgs/Float{32,64}MultiArray, or any type with action_fields
+instruction_topic: /instruction                       # std_msgs/String; bags without it: instruction_mapping_file, instruction
 task_topic: /task                                     # std_msgs/String, optional
 scene_spec_topic: /scene_spec                         # std_msgs/String JSON, optional (makes samples rebuildable)
 episode_topic: /episode                               # std_msgs/String "start k" / "end k success|failure"
@@ -21,8 +26,14 @@ world_frame: world                                    # tf frame whose children 
 # --- state and action -----------------------------------------------------------------------
 joint_names: []                    # joints of the state, by name across all joint_state_topics;
                                    # [] = every joint of the first episode, in order of appearance
+state_topic: ""                    # any type (e.g. control_msgs/JointTrajectoryControllerState, PoseStamped,
+                                   # Odometry): the state is its numbers at state_fields; replaces joint_state_topics
+state_fields: []                   # dotted paths, e.g. [actual.positions] or [pose.position, pose.orientation];
+                                   # names are the paths (actual.positions[0], ...), which joint_names may select
 action_source: topic               # topic | derive (action = (s_{t+1} - s_t) * rate) | auto (topic if recorded)
 action_names: []                   # names of the action topic's entries ([] = a0, a1, ...; e.g. [vx, vy, vz, gripper])
+action_fields: []                  # dotted paths of the action's numbers in any type (e.g. [twist.linear, twist.angular.z]);
+                                   # [] = axes of a sensor_msgs/Joy, data of a Float{32,64}MultiArray
 derived_action_joints: []          # joints whose velocity is the derived action ([] = all state joints)
 
 # --- synchronization ------------------------------------------------------------------------
@@ -42,6 +53,8 @@ task_source: auto                  # auto (task topic, else mapping file if give
                                    # instruction) | topic | mapping | instruction | fixed
 task_mapping_file: ""              # JSON object {"instruction text": "task id"}; keys are normalized
 fixed_task: ""                     # task_source fixed: the task of every episode
+instruction_mapping_file: ""       # bags without an instruction: JSON {"bag basename": "instruction"}
+instruction: ""                    # bags without an instruction (and no entry in the mapping file): this text
 
 # --- validation split and bad input ---------------------------------------------------------
 validation_fraction: 0.1           # fraction of each task's episodes held out (whole episodes)
