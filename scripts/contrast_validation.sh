@@ -6,7 +6,9 @@
 #   bash scripts/with-ros.sh bash scripts/contrast_validation.sh
 # Environment: FTNCFM_DATA (default data), THREADS (torch threads, default 2), STANDARD_STEPS (the
 # full-data recipe's step count the guide takes 10 % of, default 16000: development seed 42 of
-# docs/results/lab/full_data_development_lever1.json), SEED (guide and stage-1 seed, default 42).
+# docs/results/lab/full_data_development_lever1.json), SEED (guide and stage-1 seed, default 42),
+# CONTRAST_GUIDE (the model stage 2 scores with, default the guide; another one is an
+# investigation, written to docs/results/lab/ instead), OUT_NAME (the results' name stem there).
 set -eo pipefail
 root="$(pwd)"
 data="${FTNCFM_DATA:-$root/data}"
@@ -66,24 +68,36 @@ else
     --threads "$THREADS" --seed "$SEED" >"$data/stage1/influence.log" 2>&1
 fi
 
-refined="$data/stage2/refined.json"
-mkdir -p "$data/stage2"
-log "5/5 stage 2 -> $refined"
+CONTRAST_GUIDE="${CONTRAST_GUIDE:-$guide}"
+stage2="$data/stage2"
+results="$root/docs/results"
+names=(contrast_validation contrast_bench)
+if [ "$CONTRAST_GUIDE" != "$guide" ]; then
+  stage2="$data/stage2_$(basename "$(dirname "$CONTRAST_GUIDE")")"
+  results="$root/docs/results/lab"
+  names=("${OUT_NAME:-contrast_other_guide}_validation" "${OUT_NAME:-contrast_other_guide}_bench")
+fi
+refined="$stage2/refined.json"
+mkdir -p "$stage2"
+log "5/5 stage 2 with $CONTRAST_GUIDE -> $refined"
 start=$(date +%s)
-"$bin/ftncfm_contrast/ftncfm_contrast" --dataset-path "$cache" --model-path "$guide" \
+"$bin/ftncfm_contrast/ftncfm_contrast" --dataset-path "$cache" --model-path "$CONTRAST_GUIDE" \
   --influence "$influence" --output-path "$refined" --threads "$THREADS" \
-  --validation-json "$data/stage2/validation.json" --bench-json "$data/stage2/bench.json" \
-  2>"$data/stage2/contrast.log"
+  --validation-json "$stage2/validation.json" --bench-json "$stage2/bench.json" \
+  2>"$stage2/contrast.log"
+/usr/bin/python3 "$root/scripts/contrast_analysis.py" --json "$refined" >"$stage2/per_family.json"
 wall=$(($(date +%s) - start))
 # The results with what produced them (command, data set, guide, commit, load).
-/usr/bin/python3 - "$data/stage2" "$root/docs/results" "$commit" "$wall" "$cache" "$guide" \
-  "$influence" "$THREADS" <<'EOF'
+/usr/bin/python3 - "$stage2" "$results" "$commit" "$wall" "$cache" "$CONTRAST_GUIDE" \
+  "$influence" "$THREADS" "${names[0]}" "${names[1]}" "$guide" <<'EOF'
 import json, os, sys
-stage2, results, commit, wall, cache, guide, influence, threads = sys.argv[1:]
+stage2, results, commit, wall, cache, guide, influence, threads, vname, bname, stage1_guide = sys.argv[1:]
 with open(os.path.join(stage2, "validation.json")) as f:
     validation = json.load(f)
 with open(os.path.join(stage2, "bench.json")) as f:
     bench = json.load(f)
+with open(os.path.join(stage2, "per_family.json")) as f:
+    validation["per_family"] = json.load(f)
 with open(cache, "rb") as f:
     prefix = f.read(32)
 dataset_id = "%016x" % int.from_bytes(prefix[24:32], "little")
@@ -92,6 +106,7 @@ provenance = {
     "commit": commit,
     "dataset_id": dataset_id,
     "guide": guide,
+    "stage1_guide": stage1_guide,
     "influence": influence,
     "threads": int(threads),
     "wall_seconds": int(wall),
@@ -100,10 +115,10 @@ provenance = {
 validation["provenance"] = provenance
 bench["provenance"] = provenance
 os.makedirs(results, exist_ok=True)
-for name, doc in (("contrast_validation.json", validation), ("contrast_bench.json", bench)):
-    with open(os.path.join(results, name), "w") as f:
+for name, doc in ((vname, validation), (bname, bench)):
+    with open(os.path.join(results, name + ".json"), "w") as f:
         json.dump(doc, f, indent=1, sort_keys=True)
         f.write("\n")
 print(json.dumps(validation, indent=1))
 EOF
-log "done: docs/results/contrast_validation.json, docs/results/contrast_bench.json (${wall} s)"
+log "done: $results/${names[0]}.json, $results/${names[1]}.json (${wall} s)"
