@@ -6,9 +6,6 @@
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
-#include <sensor_msgs/Joy.h>
-#include <std_msgs/Float32MultiArray.h>
-#include <std_msgs/Float64MultiArray.h>
 #include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
 #include <nlohmann/json.hpp>
@@ -27,6 +24,7 @@
 #include "ftncfm_ingest/episode_assembly.h"
 #include "ftncfm_ingest/image_decode.h"
 #include "ftncfm_ingest/ingest.h"
+#include "ftncfm_ingest/numeric_field_reader.h"
 #include "ftncfm_ingest/task_resolver.h"
 #include "ftncfm_ingest/validation_split.h"
 #include "serialized_bounds.h"
@@ -72,11 +70,16 @@ namespace {
 // length would otherwise allocate what it says, or overrun): every decode error becomes an
 // std::invalid_argument, which the caller turns into an IngestError with bag, topic, time and
 // episode under the bad-episode policy.
-template <typename T>
-boost::shared_ptr<T> instantiate(const rosbag::MessageInstance& m) {
+std::vector<uint8_t> messageBytes(const rosbag::MessageInstance& m) {
   std::vector<uint8_t> bytes(m.size());
   ros::serialization::OStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
   m.write(stream);
+  return bytes;
+}
+
+template <typename T>
+boost::shared_ptr<T> instantiate(const rosbag::MessageInstance& m) {
+  const std::vector<uint8_t> bytes = messageBytes(m);
   checkSerializedBounds(m.getDataType(), bytes.data(), bytes.size());
   boost::shared_ptr<T> msg;
   try {
@@ -97,6 +100,7 @@ enum class Role {
   kImage,
   kCompressedImage,
   kJointState,
+  kState,  // any type: numbers by path (state_topic, state_fields)
   kAction,
   kInstruction,
   kTask,
@@ -107,7 +111,7 @@ enum class Role {
 
 bool isData(Role r) {
   return r == Role::kImage || r == Role::kCompressedImage || r == Role::kJointState ||
-         r == Role::kAction;
+         r == Role::kState || r == Role::kAction;
 }
 
 double toSeconds(int64_t ns) { return static_cast<double>(ns) * 1e-9; }
@@ -171,6 +175,7 @@ struct Context {
   IngestProgress& progress;
   const IngestProgressCallback& callback;
   const CancelToken* cancel;
+  const std::map<std::string, std::string>& instruction_mapping;  // bag basename -> instruction
   uint64_t messages_before = 0;  // messages of the bags already done
 };
 
@@ -193,6 +198,11 @@ class BagIngestor {
   void reportProgress();
   int64_t checkedStamp(const std::string& topic, const ros::Time& stamp, int64_t t);
   void addImage(Image image, int64_t stamp);
+  void addJointPosition(const std::string& topic, size_t place, const std::string& name,
+                        double position, int64_t stamp);
+  const std::string& stateTopic() const {
+    return p_.state_topic.empty() ? p_.joint_state_topics.front() : p_.state_topic;
+  }
   std::vector<std::string> selectedJoints() const;
   size_t topicRank(const std::string& topic) const;
 
@@ -206,6 +216,9 @@ class BagIngestor {
   std::string path_, name_;
   rosbag::Bag bag_;
   std::map<std::string, std::string> types_;  // topic -> datatype, as recorded
+  std::map<std::string, std::string> definitions_;     // topic -> message definition text
+  std::map<std::string, NumericFieldReader> readers_;  // topics decoded by path (state, action)
+  std::string fallback_instruction_;  // for episodes without one: mapping file, else parameter
   std::map<std::string, Role> roles_;
   bool derive_actions_ = false;
   std::optional<OpenEpisode> ep_;
@@ -246,7 +259,17 @@ void BagIngestor::resolveTopics() {
   if (all.size() == 0) fail("", -1, "the bag is empty (no messages)");
   for (const rosbag::ConnectionInfo* info : all.getConnections()) {
     types_[info->topic] = info->datatype;
+    definitions_[info->topic] = info->msg_def;
   }
+  const auto addReader = [&](const std::string& topic, const std::vector<std::string>& paths) {
+    try {
+      readers_.emplace(topic, NumericFieldReader(
+                                  MessageDefinition(types_.at(topic), definitions_.at(topic)),
+                                  paths));
+    } catch (const std::invalid_argument& e) {
+      fail(topic, -1, e.what());
+    }
+  };
   const auto has = [&](const std::string& topic) { return !topic.empty() && types_.count(topic); };
   if (has(p_.image_topic)) {
     requireType(p_.image_topic, {"sensor_msgs/Image"});
@@ -259,10 +282,16 @@ void BagIngestor::resolveTopics() {
          "missing topic: neither '" + p_.image_topic + "' nor '" + p_.compressed_image_topic +
              "' is in the bag");
   }
-  for (const auto& topic : p_.joint_state_topics) {
-    if (!has(topic)) fail(topic, -1, "missing topic: no sensor_msgs/JointState recorded");
-    requireType(topic, {"sensor_msgs/JointState"});
-    roles_[topic] = Role::kJointState;
+  if (!p_.state_topic.empty()) {
+    if (!has(p_.state_topic)) fail(p_.state_topic, -1, "missing topic: no state recorded");
+    addReader(p_.state_topic, p_.state_fields);
+    roles_[p_.state_topic] = Role::kState;
+  } else {
+    for (const auto& topic : p_.joint_state_topics) {
+      if (!has(topic)) fail(topic, -1, "missing topic: no sensor_msgs/JointState recorded");
+      requireType(topic, {"sensor_msgs/JointState"});
+      roles_[topic] = Role::kJointState;
+    }
   }
   const bool action_recorded = has(p_.action_topic);
   if (p_.action_source == ActionSource::kTopic && !action_recorded) {
@@ -273,16 +302,28 @@ void BagIngestor::resolveTopics() {
   derive_actions_ = p_.action_source == ActionSource::kDeriveFromState ||
                     (p_.action_source == ActionSource::kAuto && !action_recorded);
   if (!derive_actions_) {
-    requireType(p_.action_topic,
-                {"sensor_msgs/Joy", "std_msgs/Float32MultiArray", "std_msgs/Float64MultiArray"});
+    std::vector<std::string> paths = p_.action_fields;
+    if (paths.empty()) {  // the types whose numbers are obvious
+      const std::string& type = requireType(
+          p_.action_topic,
+          {"sensor_msgs/Joy", "std_msgs/Float32MultiArray", "std_msgs/Float64MultiArray"});
+      paths = {type == "sensor_msgs/Joy" ? "axes" : "data"};
+    }
+    addReader(p_.action_topic, paths);
     roles_[p_.action_topic] = Role::kAction;
   }
-  if (!has(p_.instruction_topic)) {
-    fail(p_.instruction_topic, -1, "missing topic: no instruction (std_msgs/String) recorded");
-  }
+  const auto mapped = c_.instruction_mapping.find(name_);
+  fallback_instruction_ =
+      mapped != c_.instruction_mapping.end() ? mapped->second : p_.instruction;
   const std::set<std::string> text{"std_msgs/String"};
-  requireType(p_.instruction_topic, text);
-  roles_[p_.instruction_topic] = Role::kInstruction;
+  if (has(p_.instruction_topic)) {
+    requireType(p_.instruction_topic, text);
+    roles_[p_.instruction_topic] = Role::kInstruction;
+  } else if (fallback_instruction_.empty()) {
+    fail(p_.instruction_topic, -1,
+         "missing topic: no instruction (std_msgs/String) recorded; give one with the "
+         "instruction parameter or an instruction_mapping_file entry for '" + name_ + "'");
+  }
   if (has(p_.task_topic)) {
     requireType(p_.task_topic, text);
     roles_[p_.task_topic] = Role::kTask;
@@ -474,6 +515,33 @@ std::vector<std::string> BagIngestor::selectedJoints() const {
 }
 
 
+void BagIngestor::addJointPosition(const std::string& topic, size_t place,
+                                   const std::string& name, double position, int64_t stamp) {
+  const std::vector<std::string> selected = selectedJoints();
+  const auto& derived = p_.derived_action_joints;
+  const bool wanted = selected.empty() ||
+                      std::find(selected.begin(), selected.end(), name) != selected.end() ||
+                      std::find(derived.begin(), derived.end(), name) != derived.end();
+  if (!wanted) return;
+  if (!std::isfinite(position)) {
+    throw std::invalid_argument(std::string(std::isnan(position) ? "NaN" : "Inf") +
+                                " position of joint '" + name + "'");
+  }
+  EpisodeStreams& streams = ep_->streams;
+  auto [it, added] = streams.joints.try_emplace(name);
+  if (added) {
+    streams.joint_rank[name] = {topicRank(topic), place};
+    const auto rank = [&](const std::string& j) { return streams.joint_rank.at(j); };
+    auto& order = streams.joint_order;
+    order.insert(std::upper_bound(order.begin(), order.end(), name,
+                                  [&](const std::string& a, const std::string& b) {
+                                    return rank(a) < rank(b);
+                                  }),
+                 name);
+  }
+  it->second.push(stamp, position);
+}
+
 void requireFinite(const std::vector<float>& values, const std::string& what) {
   for (size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
@@ -508,46 +576,27 @@ void BagIngestor::handle(const rosbag::MessageInstance& m, Role role, int64_t t)
         throw std::invalid_argument(std::to_string(msg->name.size()) + " joint names but " +
                                     std::to_string(msg->position.size()) + " positions");
       }
-      const std::vector<std::string> selected = selectedJoints();
-      const auto& derived = p_.derived_action_joints;
       for (size_t i = 0; i < msg->name.size(); ++i) {
-        const std::string& name = msg->name[i];
-        const bool wanted = selected.empty() ||
-                            std::find(selected.begin(), selected.end(), name) != selected.end() ||
-                            std::find(derived.begin(), derived.end(), name) != derived.end();
-        if (!wanted) continue;
-        if (!std::isfinite(msg->position[i])) {
-          throw std::invalid_argument(std::string(std::isnan(msg->position[i]) ? "NaN" : "Inf") +
-                                      " position of joint '" + name + "'");
-        }
-        auto [it, added] = ep.streams.joints.try_emplace(name);
-        if (added) {
-          ep.streams.joint_rank[name] = {topicRank(topic), i};
-          const auto rank = [&](const std::string& j) { return ep.streams.joint_rank.at(j); };
-          auto& order = ep.streams.joint_order;
-          order.insert(std::upper_bound(order.begin(), order.end(), name,
-                                        [&](const std::string& a, const std::string& b) {
-                                          return rank(a) < rank(b);
-                                        }),
-                       name);
-        }
-        it->second.push(stamp, msg->position[i]);
+        addJointPosition(topic, i, msg->name[i], msg->position[i], stamp);
+      }
+      break;
+    }
+    case Role::kState: {
+      const PickedValues picked = readers_.at(topic).read(messageBytes(m).data(), m.size());
+      const int64_t stamp =
+          picked.stamp_ns ? checkedStamp(topic, ros::Time().fromNSec(*picked.stamp_ns), t) : t;
+      for (size_t i = 0; i < picked.values.size(); ++i) {
+        addJointPosition(topic, i, picked.values[i].name, picked.values[i].value, stamp);
       }
       break;
     }
     case Role::kAction: {
+      const PickedValues picked = readers_.at(topic).read(messageBytes(m).data(), m.size());
+      // Types without a header (multi-arrays) or with an unset stamp: the receive time.
+      const int64_t stamp =
+          picked.stamp_ns ? checkedStamp(topic, ros::Time().fromNSec(*picked.stamp_ns), t) : t;
       std::vector<float> action;
-      int64_t stamp = t;  // multi-arrays have no header: receive time
-      if (types_.at(topic) == "sensor_msgs/Joy") {
-        const auto msg = instantiate<sensor_msgs::Joy>(m);
-        stamp = checkedStamp(topic, msg->header.stamp, t);
-        action = msg->axes;
-      } else if (types_.at(topic) == "std_msgs/Float32MultiArray") {
-        action = instantiate<std_msgs::Float32MultiArray>(m)->data;
-      } else {
-        const auto msg = instantiate<std_msgs::Float64MultiArray>(m);
-        action.assign(msg->data.begin(), msg->data.end());
-      }
+      for (const auto& v : picked.values) action.push_back(static_cast<float>(v.value));
       requireFinite(action, "action");
       if (!ep.streams.actions.empty() && action.size() != ep.streams.actions.front().size()) {
         throw std::invalid_argument("action has " + std::to_string(action.size()) +
@@ -626,6 +675,7 @@ void BagIngestor::finishEpisode() {
     c_.report.dropped_failures.push_back({name_, episode, "end marker says failure"});
     return;
   }
+  if (ep.instruction.empty()) ep.instruction = fallback_instruction_;
   if (ep.instruction.empty()) return bad(p_.instruction_topic, "has no instruction");
   std::string task;
   try {
@@ -636,7 +686,7 @@ void BagIngestor::finishEpisode() {
   Dataset& d = c_.dataset;
   if (d.state_names.empty()) {
     d.state_names = p_.joint_names.empty() ? ep.streams.joint_order : p_.joint_names;
-    if (d.state_names.empty()) return bad(p_.joint_state_topics.front(), "has no joint positions");
+    if (d.state_names.empty()) return bad(stateTopic(), "has no joint positions");
   }
   StepGrid grid;
   grid.rate_hz = p_.action_rate_hz;
@@ -661,7 +711,7 @@ void BagIngestor::finishEpisode() {
       action_names.push_back("a" + std::to_string(i));
   }
   if (!d.action_names.empty() && !action_names.empty() && action_names != d.action_names) {
-    return bad(derive_actions_ ? p_.joint_state_topics.front() : p_.action_topic,
+    return bad(derive_actions_ ? stateTopic() : p_.action_topic,
                "action space differs from earlier episodes (" +
                    std::to_string(action_names.size()) + " entries starting '" +
                    action_names.front() + "', earlier " + std::to_string(d.action_names.size()) +
@@ -673,7 +723,7 @@ void BagIngestor::finishEpisode() {
   } catch (const PoseLookupError& e) {
     return bad_at(p_.tf_topic, toSeconds(e.timeNs()), e.what());
   } catch (const std::invalid_argument& e) {
-    return bad(derive_actions_ ? p_.joint_state_topics.front() : p_.action_topic, e.what());
+    return bad(derive_actions_ ? stateTopic() : p_.action_topic, e.what());
   }
   if (assembled.samples.empty()) {
     return bad("", "no step has an image, a state and an action within sync_tolerance_s");
@@ -721,6 +771,10 @@ IngestResult ingestBags(const IngestParams& params, const IngestProgressCallback
   const auto started = std::chrono::steady_clock::now();
   params.validate();
   const TaskResolver tasks(params);
+  const std::map<std::string, std::string> instruction_mapping =
+      params.instruction_mapping_file.empty()
+          ? std::map<std::string, std::string>()
+          : readStringMapFile(params.instruction_mapping_file, "instruction mapping file");
   IngestResult result;
   IngestProgress progress;
   std::map<std::string, std::string> stems;
@@ -737,7 +791,8 @@ IngestResult ingestBags(const IngestParams& params, const IngestProgressCallback
   progress.bags_total = params.bag_paths.size();
   Dataset& d = result.dataset;
   d.control_rate_hz = params.action_rate_hz;
-  Context context{params, tasks, d, result.report, progress, callback, cancel};
+  Context context{params, tasks, d, result.report, progress, callback, cancel,
+                  instruction_mapping};
   for (const auto& path : params.bag_paths) {
     const size_t samples_before = d.samples.size();
     const size_t kept_before = result.report.episodes_kept;

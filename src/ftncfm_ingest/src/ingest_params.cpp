@@ -92,6 +92,8 @@ const std::map<std::string, Setter>& setters() {
       TEXT(tf_topic),
       TEXT(world_frame),
       LIST(joint_names),
+      TEXT(state_topic),
+      LIST(state_fields),
       NUMBER(action_rate_hz),
       {"state_sync",
        [](IngestParams& p, const Values& v) {
@@ -107,6 +109,7 @@ const std::map<std::string, Setter>& setters() {
                                                  {"auto", ActionSource::kAuto}});
        }},
       LIST(action_names),
+      LIST(action_fields),
       LIST(derived_action_joints),
       {"image_width",
        [](IngestParams& p, const Values& v) {
@@ -139,6 +142,8 @@ const std::map<std::string, Setter>& setters() {
        }},
       TEXT(task_mapping_file),
       TEXT(fixed_task),
+      TEXT(instruction_mapping_file),
+      TEXT(instruction),
       NUMBER(validation_fraction),
       {"seed",
        [](IngestParams& p, const Values& v) {
@@ -181,8 +186,15 @@ void IngestParams::validate() const {
   if (image_topic.empty() && compressed_image_topic.empty()) {
     bad("image_topic", "no image topic (raw or compressed) given");
   }
-  if (joint_state_topics.empty()) bad("joint_state_topics", "no JointState topic given");
-  if (instruction_topic.empty()) bad("instruction_topic", "an instruction topic is required");
+  if (state_topic.empty() && joint_state_topics.empty()) {
+    bad("joint_state_topics", "no JointState topic given (and no state_topic)");
+  }
+  if (!state_topic.empty() && state_fields.empty()) {
+    bad("state_fields", "empty, but state_topic is set: which fields are the state?");
+  }
+  if (instruction_topic.empty() && instruction.empty() && instruction_mapping_file.empty()) {
+    bad("instruction_topic", "empty, and neither instruction nor instruction_mapping_file is set");
+  }
   if (!(action_rate_hz > 0)) bad("action_rate_hz", "must be positive");
   if (!(sync_tolerance_s >= 0)) bad("sync_tolerance_s", "must be >= 0");
   if (action_source == ActionSource::kTopic && action_topic.empty()) {

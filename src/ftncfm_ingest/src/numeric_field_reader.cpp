@@ -97,30 +97,35 @@ class Cursor {
                                 std::to_string(size_) + " bytes): " + problem);
   }
 
-  void skip(size_t bytes, const std::string& what) {
+  // Field names are joined only for an error: the walk itself builds no strings.
+  static std::string join(const std::string& prefix, const std::string& name) {
+    return prefix.empty() ? name : name.empty() ? prefix : prefix + "." + name;
+  }
+
+  void skip(size_t bytes, const std::string& prefix, const std::string& name = "") {
     if (bytes > remaining()) {
-      fail(what + " needs " + std::to_string(bytes) + " bytes at offset " + std::to_string(at_) +
+      fail(join(prefix, name) + " needs " + std::to_string(bytes) + " bytes at offset " + std::to_string(at_) +
            ", only " + std::to_string(remaining()) + " remain");
     }
     at_ += bytes;
   }
 
   template <typename T>
-  T get(const std::string& what) {
+  T get(const std::string& prefix, const std::string& name = "") {
     T value;
     const size_t at = at_;
-    skip(sizeof(T), what);
+    skip(sizeof(T), prefix, name);
     std::memcpy(&value, data_ + at, sizeof(T));  // ROS serialization is little-endian, as is x86-64
     return value;
   }
 
   // Entries of an array field (1 for a plain field), checked against the fewest bytes they take.
-  size_t count(const MessageField& f, size_t element_min) {
+  size_t count(const MessageField& f, size_t element_min, const std::string& prefix) {
     size_t n = 1;
-    if (f.array == MessageField::Array::kVariable) n = get<uint32_t>("length of " + f.name);
+    if (f.array == MessageField::Array::kVariable) n = get<uint32_t>(prefix, f.name);
     if (f.array == MessageField::Array::kFixed) n = f.fixed_length;
     if (element_min > 0 && n > remaining() / element_min) {
-      fail(f.name + " of " + std::to_string(n) + " entries needs at least " +
+      fail(join(prefix, f.name) + " of " + std::to_string(n) + " entries needs at least " +
            std::to_string(n) + " x " + std::to_string(element_min) + " bytes, only " +
            std::to_string(remaining()) + " remain");
     }
@@ -171,21 +176,22 @@ class Cursor {
     return primitiveSize(f.kind);
   }
 
-  void skipField(const MessageField& f) {
-    const size_t n = count(f, elementMin(d_, f));
+  void skipField(const MessageField& f, const std::string& prefix) {
+    const size_t n = count(f, elementMin(d_, f), prefix);
     if (f.kind == FieldKind::kString) {
-      for (size_t i = 0; i < n; ++i) skip(get<uint32_t>("length of " + f.name), f.name);
+      for (size_t i = 0; i < n; ++i) skip(get<uint32_t>(prefix, f.name), prefix, f.name);
     } else if (f.kind != FieldKind::kMessage) {
-      skip(n * primitiveSize(f.kind), f.name);  // n * size <= remaining: count() checked it
+      skip(n * primitiveSize(f.kind), prefix, f.name);  // n * size <= remaining: count() checked
     } else if (d_.type(f.message).fixed) {
-      skip(n * d_.type(f.message).size, f.name);
+      skip(n * d_.type(f.message).size, prefix, f.name);
     } else {
-      for (size_t i = 0; i < n; ++i) skipType(f.message);
+      const std::string inner = join(prefix, f.name);
+      for (size_t i = 0; i < n; ++i) skipType(f.message, inner);
     }
   }
 
-  void skipType(size_t type) {
-    for (const MessageField& f : d_.type(type).fields) skipField(f);
+  void skipType(size_t type, const std::string& prefix) {
+    for (const MessageField& f : d_.type(type).fields) skipField(f, prefix);
   }
 
  private:
@@ -208,10 +214,10 @@ class Walk {
   void all(size_t type, size_t path, const std::string& prefix) {
     for (const MessageField& f : d_.type(type).fields) {
       if (f.kind == FieldKind::kString) {
-        c_.skipField(f);
+        c_.skipField(f, prefix);
         continue;
       }
-      eachEntry(f, {}, prefix + "." + f.name, [&](const std::string& name, size_t) {
+      eachEntry(f, {}, prefix, [&](const std::string& name, size_t) {
         if (f.kind == FieldKind::kMessage) {
           all(f.message, path, name);
         } else {
@@ -230,11 +236,10 @@ class Walk {
         if (p.field == i) here.push_back(&p);
       }
       if (here.empty()) {
-        c_.skipField(f);
+        c_.skipField(f, prefix);
         continue;
       }
-      const std::string base = prefix.empty() ? f.name : prefix + "." + f.name;
-      eachEntry(f, here, base, [&](const std::string& name, size_t entry) {
+      eachEntry(f, here, prefix, [&](const std::string& name, size_t entry) {
         const size_t start = c_.at();
         size_t end = start;
         bool consumed = false;
@@ -258,9 +263,10 @@ class Walk {
           }
         }
         if (!consumed) {  // an entry no [i] asks for
-          MessageField one = f;
+          MessageField one = f;  // this entry alone, named as a whole
           one.array = MessageField::Array::kNone;
-          c_.skipField(one);
+          one.name.clear();
+          c_.skipField(one, name);
           end = c_.at();
         }
         c_.seek(end);
@@ -273,8 +279,9 @@ class Walk {
   // first and every [i] of the picks `here` within it.
   template <typename Visit>
   void eachEntry(const MessageField& f, const std::vector<const Pick*>& here,
-                 const std::string& base, Visit visit) {
-    const size_t n = c_.count(f, Cursor::elementMin(d_, f));
+                 const std::string& prefix, Visit visit) {
+    const size_t n = c_.count(f, Cursor::elementMin(d_, f), prefix);
+    const std::string base = Cursor::join(prefix, f.name);
     if (f.kind == FieldKind::kMessage && d_.type(f.message).fixed &&
         d_.type(f.message).size == 0) {
       return;  // entries of no bytes hold no numbers: nothing to visit, however many

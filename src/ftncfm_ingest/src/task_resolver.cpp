@@ -27,31 +27,39 @@ std::string normalizeInstruction(const std::string& text) {
   return out;
 }
 
+std::map<std::string, std::string> readStringMapFile(const std::string& path,
+                                                     const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(what + " '" + path + "' cannot be opened");
+  nlohmann::json json;
+  try {
+    in >> json;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(what + " '" + path + "' is not valid JSON: " + e.what());
+  }
+  if (!json.is_object()) {
+    throw std::runtime_error(what + " '" + path +
+                             "' must hold one JSON object {\"key\": \"value\", ...}");
+  }
+  std::map<std::string, std::string> out;
+  for (const auto& [key, value] : json.items()) {
+    if (!value.is_string() || value.get<std::string>().empty()) {
+      throw std::runtime_error(what + " '" + path + "': the value of '" + key +
+                               "' is not a non-empty string");
+    }
+    out[key] = value.get<std::string>();
+  }
+  return out;
+}
+
 TaskResolver::TaskResolver(const IngestParams& params)
     : source_(params.task_source),
       fixed_task_(params.fixed_task),
       mapping_file_(params.task_mapping_file),
       task_topic_(params.task_topic) {
   if (mapping_file_.empty()) return;
-  std::ifstream in(mapping_file_);
-  if (!in) throw std::runtime_error("task mapping file '" + mapping_file_ + "' cannot be opened");
-  nlohmann::json json;
-  try {
-    in >> json;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("task mapping file '" + mapping_file_ +
-                             "' is not valid JSON: " + e.what());
-  }
-  if (!json.is_object()) {
-    throw std::runtime_error("task mapping file '" + mapping_file_ +
-                             "' must hold one JSON object {\"instruction\": \"task\", ...}");
-  }
-  for (const auto& [instruction, task] : json.items()) {
-    if (!task.is_string() || task.get<std::string>().empty()) {
-      throw std::runtime_error("task mapping file '" + mapping_file_ + "': the task of '" +
-                               instruction + "' is not a non-empty string");
-    }
-    mapping_[normalizeInstruction(instruction)] = task.get<std::string>();
+  for (const auto& [instruction, task] : readStringMapFile(mapping_file_, "task mapping file")) {
+    mapping_[normalizeInstruction(instruction)] = task;
   }
 }
 

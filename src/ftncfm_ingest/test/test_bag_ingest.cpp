@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -523,6 +524,124 @@ TEST_F(BagIngestTest, BadBagsFailOrAreSkipped) {
   // Nothing usable at all is still an error.
   params_.bag_paths = {empty, unindexed};
   EXPECT_NE(ingestError().find("no samples"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ftncfm::ingest
+
+namespace ftncfm::ingest {
+namespace {
+
+// Issue 15: real arm bags record the state as control_msgs/JointTrajectoryControllerState, a
+// type not installed here: decoded from the definition in the bag, the state picked by path.
+TEST_F(BagIngestTest, StateFromAControllerStateTypeNotInstalledHere) {
+  SyntheticEpisode e;
+  e.steps = 5;
+  e.controller_state_topic = "/arm_controller/state";
+  bag("controller", {e});
+  params_.state_topic = "/arm_controller/state";
+  params_.state_fields = {"actual.positions"};
+  const Dataset d = ingestBags(params_).dataset;
+  ASSERT_EQ(d.samples.size(), 5u);
+  EXPECT_EQ(d.state_names,
+            (std::vector<std::string>{"actual.positions[0]", "actual.positions[1]"}));
+  for (const auto& s : d.samples) {
+    ASSERT_EQ(s.obs.state.size(), 2u);
+    EXPECT_FLOAT_EQ(s.obs.state[0], static_cast<float>(syntheticJoint(0, s.id.step)));
+    EXPECT_FLOAT_EQ(s.obs.state[1], static_cast<float>(syntheticJoint(1, s.id.step)));
+  }
+  params_.joint_names = {"actual.positions[1]"};  // selected by name as with JointState
+  EXPECT_EQ(ingestBags(params_).dataset.state_names, params_.joint_names);
+  params_.joint_names = {};
+
+  params_.state_fields = {"actual.position"};
+  EXPECT_EQ(ingestError(),
+            "bag '" + params_.bag_paths[0] +
+                "', topic '/arm_controller/state': field path 'actual.position' in "
+                "control_msgs/JointTrajectoryControllerState: trajectory_msgs/JointTrajectoryPoint "
+                "has no field 'position' (it has: positions, velocities, accelerations, effort, "
+                "time_from_start)");
+  params_.state_fields = {"actual.positions"};
+
+  // A damaged positions count in one message: located, and skipped like any bad episode.
+  const std::string damaged = (dir_ / "damaged.bag").string();
+  {
+    SyntheticBagWriter writer(damaged);
+    SyntheticEpisode rest = e;
+    rest.controller_state_topic = "/arm_controller/state";
+    writer.write(rest);
+    ControllerState state;
+    state.stamp_s = 1.25;
+    state.joint_names = {"j0", "j1"};
+    state.actual = state.desired = {0.0, 0.0};
+    std::vector<uint8_t> bytes = serializeControllerState(state);
+    // desired.positions' count: after the header (4 + 8 + 4 + "base_link") and joint_names.
+    const size_t count_at = 4 + 8 + 4 + 9 + 4 + 2 * (4 + 2);
+    const uint32_t huge = 0xFFFFFFFFu;
+    std::memcpy(bytes.data() + count_at, &huge, 4);
+    writer.writeRaw("/arm_controller/state", 1.25, kControllerStateType,
+                    "10817c60c2486ef6b33e97dcd87f4474", controllerStateDefinition(), bytes);
+  }
+  params_.bag_paths.push_back(damaged);
+  const std::string expected =
+      "bag '" + damaged +
+      "', topic '/arm_controller/state', t=1.250 s: episode 0: corrupt "
+      "control_msgs/JointTrajectoryControllerState message (" +
+      std::to_string(serializeControllerState({1.25, {"j0", "j1"}, {0, 0}, {0, 0}}).size()) +
+      " bytes): desired.positions of 4294967295 entries needs at least 4294967295 x 8 bytes, "
+      "only ";
+  const std::string error = ingestError();
+  EXPECT_EQ(error.substr(0, expected.size()), expected) << error;
+  params_.on_bad_episode = OnBadEpisode::kSkip;
+  const IngestResult r = ingestBags(params_);
+  EXPECT_EQ(r.dataset.samples.size(), 5u);
+  ASSERT_EQ(r.report.skipped.size(), 1u);
+  EXPECT_EQ(r.report.skipped[0].bag, "damaged");
+  EXPECT_EQ(r.report.skipped[0].reason.substr(0, expected.size()), expected);
+}
+
+TEST_F(BagIngestTest, ActionFromAnyTypeByPath) {
+  SyntheticEpisode e;
+  e.twist_action = true;
+  const std::string path = bag("twist", {e});
+  EXPECT_EQ(ingestError(),
+            "bag '" + path +
+                "', topic '/action': has type geometry_msgs/TwistStamped, expected "
+                "sensor_msgs/Joy or std_msgs/Float32MultiArray or std_msgs/Float64MultiArray");
+  params_.action_fields = {"twist.linear", "twist.angular.z"};
+  const Dataset d = ingestBags(params_).dataset;
+  ASSERT_EQ(d.samples.size(), 4u);
+  EXPECT_EQ(d.action_names, params_.action_names);
+  for (const auto& s : d.samples) EXPECT_EQ(s.action, syntheticAction(s.id.step));
+}
+
+TEST_F(BagIngestTest, InstructionFromAParameterOrAPerBagMappingFileWhenTheBagHasNone) {
+  SyntheticEpisode e;
+  e.instruction = "";
+  const std::string a = bag("a", {e});
+  const std::string b = bag("b", {e});
+  EXPECT_EQ(ingestError(),
+            "bag '" + a +
+                "', topic '/instruction': missing topic: no instruction (std_msgs/String) "
+                "recorded; give one with the instruction parameter or an "
+                "instruction_mapping_file entry for 'a'");
+  params_.instruction = "stack the cups";
+  const std::string mapping = (dir_ / "instructions.json").string();
+  std::ofstream(mapping) << R"({"a": "open the drawer"})";
+  params_.instruction_mapping_file = mapping;
+  const Dataset d = ingestBags(params_).dataset;
+  ASSERT_EQ(d.samples.size(), 8u);
+  for (const auto& s : d.samples) {
+    EXPECT_EQ(s.obs.instruction, s.id.bag == "a" ? "open the drawer" : "stack the cups");
+  }
+  std::ofstream(mapping, std::ios::trunc) << R"({"a": 3})";
+  try {
+    ingestBags(params_);
+    ADD_FAILURE() << "a bad mapping file was accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "instruction mapping file '" + mapping + "': the value of 'a' is not a non-empty string");
+  }
 }
 
 }  // namespace

@@ -43,6 +43,11 @@ struct IngestParams {
   // State: joints selected by name across all JointState topics; empty = every joint of the
   // first episode, ordered by topic (as listed here), then by place in the message.
   std::vector<std::string> joint_names;
+  // State from any other message type (a controller state, a pose, odometry): the numbers at the
+  // dotted paths state_fields of state_topic, decoded by the definition the bag stores, named by
+  // path ("actual.positions[0]", "pose.position.x"). Set, it replaces joint_state_topics.
+  std::string state_topic;
+  std::vector<std::string> state_fields;
 
   // Synchronization: one sample per step of a grid at action_rate_hz.
   double action_rate_hz = 10.0;
@@ -52,6 +57,9 @@ struct IngestParams {
   // Action.
   ActionSource action_source = ActionSource::kTopic;
   std::vector<std::string> action_names;  // names of the action topic's entries; empty = a0, a1..
+  // Dotted paths of the action topic's numbers (any type, e.g. twist.linear, twist.angular.z);
+  // empty = axes of a sensor_msgs/Joy, data of a std_msgs/Float{32,64}MultiArray.
+  std::vector<std::string> action_fields;
   // Joints whose velocity (s_{t+1} - s_t) * rate is the derived action; empty = all state joints.
   std::vector<std::string> derived_action_joints;
 
@@ -68,6 +76,10 @@ struct IngestParams {
   TaskSource task_source = TaskSource::kAuto;
   std::string task_mapping_file;  // JSON object {"instruction text": "task id", ...}
   std::string fixed_task;         // kFixed: every episode gets this task
+  // Instruction of the episodes of a bag that records none: its entry in this JSON object
+  // {"bag basename": "instruction"}, else `instruction`.
+  std::string instruction_mapping_file;
+  std::string instruction;
 
   // Validation split: this fraction of each task's episodes (whole episodes), chosen by seed.
   double validation_fraction = 0.1;

@@ -10,6 +10,11 @@
 
 namespace ftncfm::ingest {
 
+// A JSON file of one object of non-empty strings {"key": "value", ...} (a task or instruction
+// mapping file); throws std::runtime_error naming `what` and the file.
+std::map<std::string, std::string> readStringMapFile(const std::string& path,
+                                                     const std::string& what);
+
 // Lower case, trimmed, inner whitespace collapsed to one space, trailing . ! ? removed.
 std::string normalizeInstruction(const std::string& text);
 
