@@ -86,6 +86,6 @@ if(CATKIN_ENABLE_TESTING)
 
   # Live mode: rosbag play --clock into the node equals the file ingest (idle timeout, service).
   add_rostest_gtest(test_live_replay test/live_replay.test test/test_live_replay.cpp)
-  target_link_libraries(test_live_replay ftncfm_ingest)
+  target_link_libraries(test_live_replay ftncfm_ingest_ros)
   add_rostest(test/live_replay_finish.test DEPENDENCIES test_live_replay)
 endif()
