@@ -12,5 +12,7 @@
   <depend>roscpp</depend>
   <depend>actionlib</depend>
   <depend>sensor_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>diagnostic_msgs</depend>
   <test_depend>rosunit</test_depend>
 </package>

@@ -9,7 +9,8 @@ namespace ftncfm_ros {
 StatusPublisher::StatusPublisher(ros::NodeHandle& nh, const std::string& topic,
                                  const std::string& node_name)
     : pub_(nh.advertise<ftncfm_msgs::PipelineStatus>(topic, 1, /*latch=*/true)),
-      node_name_(node_name) {
+      node_name_(node_name),
+      diagnostics_(pub_.getTopic()) {
   idle();
 }
 
@@ -48,6 +49,7 @@ void StatusPublisher::publish(uint8_t state, const ftncfm::Progress& progress,
   msg.fraction_done = progress.total > 0 ? static_cast<float>(progress.done) / progress.total : 0.f;
   msg.message = message;
   pub_.publish(msg);
+  diagnostics_.update(state, progress, message);
 }
 
 }  // namespace ftncfm_ros

@@ -1,5 +1,6 @@
 // A latched ftncfm_msgs/PipelineStatus topic: the last state of a node is always visible to late
-// subscribers (rviz, rostopic echo, the pipeline supervisor).
+// subscribers (rviz, rostopic echo, the pipeline supervisor). Every state also goes to /diagnostics
+// (status_diagnostics.h), as the task named by the status topic.
 #pragma once
 
 #include <ros/ros.h>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "ftncfm_core/progress.h"
+#include "ftncfm_ros/status_diagnostics.h"
 
 namespace ftncfm_ros {
 
@@ -28,6 +30,7 @@ class StatusPublisher {
   std::string node_name_;
   ftncfm::Progress last_;
   std::mutex mutex_;
+  StatusDiagnostics diagnostics_;
 };
 
 }  // namespace ftncfm_ros
