@@ -1,8 +1,39 @@
 cmake_minimum_required(VERSION 3.16)
 project(ftncfm_bringup)
 
-find_package(catkin REQUIRED)
-catkin_package()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Werror)
+
+find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs ftncfm_ros ftncfm_ingest
+  ftncfm_models ftncfm_sim roscpp actionlib)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(mujoco REQUIRED)  # ftncfm_sim's imported MuJoCo target (not exported by catkin)
+find_package(Torch REQUIRED)
+catkin_package(INCLUDE_DIRS include LIBRARIES ftncfm_pipeline ftncfm_pipeline_ros)
+
+# The pipeline orchestrator (docs/pipeline.md): stage records, plan and results table ROS-free;
+# the runner (actionlib clients of every stage node) and the evaluation (library evaluator,
+# LibTorch policies) in ftncfm_pipeline_ros; pipeline_node on top.
+add_library(ftncfm_pipeline src/stage_record.cpp src/pipeline_plan.cpp src/results_table.cpp)
+target_include_directories(ftncfm_pipeline PUBLIC include)
+target_include_directories(ftncfm_pipeline SYSTEM PUBLIC ${ftncfm_core_INCLUDE_DIRS})
+target_link_libraries(ftncfm_pipeline PUBLIC ${ftncfm_core_LIBRARIES}
+  PRIVATE nlohmann_json::nlohmann_json)
+add_library(ftncfm_pipeline_ros src/pipeline_runner.cpp src/pipeline_params.cpp
+  src/pipeline_evaluation.cpp)
+target_include_directories(ftncfm_pipeline_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(ftncfm_pipeline_ros PUBLIC ftncfm_pipeline ${catkin_LIBRARIES}
+  mujoco::mujoco ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(ftncfm_pipeline_ros ${catkin_EXPORTED_TARGETS})
+add_executable(pipeline_node src/nodes/pipeline_node_main.cpp)
+target_link_libraries(pipeline_node ftncfm_pipeline_ros)
+install(TARGETS ftncfm_pipeline ftncfm_pipeline_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS pipeline_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # Launches that wire nodes of several packages (single-node launches live with their nodes).
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -11,6 +42,14 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   # Every launch file parses and names only existing packages and nodes.
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
+
+  # The pipeline: stage records and plan (gtest); the whole pipeline over ROS on a tiny recorded
+  # set, with distill_node killed mid-run and the rerun resuming (rostest, test/pipeline.test).
+  catkin_add_gtest(test_pipeline_plan test/test_pipeline_plan.cpp)
+  target_link_libraries(test_pipeline_plan ftncfm_pipeline gtest_main)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_pipeline test/pipeline.test test/test_pipeline.cpp)
+  target_link_libraries(test_pipeline ftncfm_pipeline_ros)
 
   # The workspace's layering: every package depends only on packages above it (no cycles).
   set(layers_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/layers-package_layers.xml)

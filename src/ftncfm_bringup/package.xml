@@ -7,8 +7,18 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
-  <exec_depend>ftncfm_sim</exec_depend>
-  <exec_depend>ftncfm_models</exec_depend>
+  <!-- pipeline_node: actionlib clients of every stage node, the library evaluator -->
+  <depend>ftncfm_core</depend>
+  <depend>ftncfm_msgs</depend>
+  <depend>ftncfm_ros</depend>
+  <depend>ftncfm_ingest</depend>
+  <depend>roscpp</depend>
+  <depend>actionlib</depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <exec_depend>ftncfm_contrast</exec_depend>
+  <exec_depend>ftncfm_distill</exec_depend>
+  <depend>ftncfm_sim</depend>
+  <depend>ftncfm_models</depend>
   <exec_depend>ftncfm_influence</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <test_depend>roslaunch</test_depend>
