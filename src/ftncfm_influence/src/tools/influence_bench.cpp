@@ -3,11 +3,14 @@
 // directional derivative over every training sample, and one training epoch of the same model as
 // the yardstick; then the same scoring algorithm in Python (Debian's python3-torch, the network
 // ported in ftncfm_models/src/tools/policy_net.py) on the same weights and inputs, run from this
-// process so both sides share one environment, after a forward parity check. Writes
+// process so both sides share one environment, after a forward parity check (--no-python skips
+// that part). Then issue 16's figures in epochs of that run: scoring all samples by each
+// ScoringMethod and every task's s_val (R = 4) in one batched solve. Writes
 // docs/results/influence_bench.json. Usage (repository root):
 //   influence_bench [--out PATH] [--dataset data/demo.ftds] [--guide CKPT]
 //     [--full-data docs/results/full_data.json | --standard-steps N] [--threads 1]
 //     [--guide-threads 2] [--repeats 5] [--seed 0] [--work-dir DIR] [--python DIR_OF_SCRIPTS]
+//     [--no-python]
 #include <ATen/ATen.h>
 #include <nlohmann/json.hpp>
 
@@ -18,6 +21,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -27,8 +31,10 @@
 #include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_core/subprocess.h"
 #include "ftncfm_influence/base_influence.h"
+#include "ftncfm_influence/elite_selection.h"
 #include "ftncfm_influence/influence_scores.h"
 #include "ftncfm_influence/policy_problem.h"
+#include "ftncfm_influence/rank_statistics.h"
 #include "ftncfm_models/guide_model.h"
 #include "ftncfm_models/policy_export.h"
 #include "ftncfm_models/training.h"
@@ -57,6 +63,23 @@ std::string loadAverage() {
 // The fastest run: on a shared machine the others are slowed by other processes.
 double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Fraction of a's per-task elites (top 5 %) that are also b's.
+double eliteOverlap(const std::vector<double>& a, const std::vector<double>& b,
+                    const std::vector<int64_t>& task_of_sample) {
+  const auto ea = fi::selectElites(a, task_of_sample, 0.05);
+  const auto eb = fi::selectElites(b, task_of_sample, 0.05);
+  const std::set<int64_t> in_a(ea.begin(), ea.end());
+  size_t shared = 0;
+  for (auto e : eb) shared += in_a.count(e);
+  return static_cast<double>(shared) / static_cast<double>(ea.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,11 +94,14 @@ int main(int argc, char** argv) {
   int guide_threads = 2;
   int repeats = 5;
   uint64_t seed = 0;
+  bool python_side = true;
   const char* usage =
       "usage: influence_bench [--threads 1] [--dataset data/demo.ftds] [--guide CKPT |\n"
       "  --full-data docs/results/full_data.json | --standard-steps N] [--guide-threads 2]\n"
       "  [--repeats 5] [--seed 0] [--work-dir /tmp/influence_bench]\n"
       "  [--python src/ftncfm_influence/src/tools] [--out docs/results/influence_bench.json]\n"
+      "  [--methods-only] (only the scoring methods and the batched s_val: no encoded-input,\n"
+      "  Python or task-by-task runs, which take hours and gigabytes on the benchmark set)\n"
       "Times Stage 1 (s_val, scoring) on the guide model against the Python port, same threads.\n";
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -86,6 +112,11 @@ int main(int argc, char** argv) {
   }
   for (int i = 1; i < argc; i += 2) {
     const std::string arg = argv[i];
+    if (arg == "--methods-only") {
+      python_side = false;
+      --i;  // a flag: no value follows
+      continue;
+    }
     if (i + 1 >= argc) {
       std::cerr << "influence_bench: " << arg << " needs a value\n";
       return 2;
@@ -163,7 +194,7 @@ int main(int argc, char** argv) {
     lissa.seed = seed;
     std::vector<double> s_val_times;
     at::Tensor s_val;
-    for (int r = 0; r < repeats; ++r) {
+    for (int r = 0; r < (python_side ? repeats : 1); ++r) {
       const auto start = std::chrono::steady_clock::now();
       s_val = fi::taskInverseHvp(problem, train, validation, lissa).solution;
       s_val_times.push_back(secondsSince(start));
@@ -174,7 +205,8 @@ int main(int argc, char** argv) {
     fi::ScoringOptions scoring;
     const auto n = static_cast<int64_t>(train.size());
     std::vector<size_t> train_rows(data.train_indices.begin(), data.train_indices.end());
-    auto encoded = ftncfm::influence::makeEncodedPolicyProblem(model, data, train_rows);
+    fi::RegressionProblem encoded;
+    if (python_side) encoded = ftncfm::influence::makeEncodedPolicyProblem(model, data, train_rows);
     const auto positions = fi::allIndices(n);
     std::vector<double> pipeline_times, encoded_times, scores, encoded_scores;
     auto timeCpp = [&]() {
@@ -182,21 +214,25 @@ int main(int argc, char** argv) {
         auto start = std::chrono::steady_clock::now();
         scores = fi::directionalDerivatives(problem, s_val, train, scoring);
         pipeline_times.push_back(secondsSince(start));
+        if (!python_side) continue;
         start = std::chrono::steady_clock::now();
         encoded_scores = fi::directionalDerivatives(encoded, s_val, positions, scoring);
         encoded_times.push_back(secondsSince(start));
       }
     };
-    timeCpp();
+    if (python_side) timeCpp();
     double encoded_difference = 0.0, largest = 0.0;
-    for (size_t i = 0; i < scores.size(); ++i) {
+    for (size_t i = 0; i < encoded_scores.size(); ++i) {
       encoded_difference = std::max(encoded_difference, std::abs(scores[i] - encoded_scores[i]));
       largest = std::max(largest, std::abs(scores[i]));
     }
 
+    double export_seconds = 0.0;
+    json python;
+    if (python_side) {
     auto start = std::chrono::steady_clock::now();
     ftncfm::models::exportPolicyForPython(model, data, train_rows, work_dir);
-    const double export_seconds = secondsSince(start);
+    export_seconds = secondsSince(start);
     {
       const auto flat = s_val.detach().to(at::kFloat).contiguous();
       ftncfm::models::writeRawFloats(
@@ -215,7 +251,6 @@ int main(int argc, char** argv) {
       throw std::runtime_error("influence_bench: " + script + " failed:\n" + python_output);
     }
     std::cout << python_output;
-    json python;
     try {
       python = json::parse(
           python_output.substr(python_output.find_last_of('\n', python_output.size() - 2) + 1));
@@ -223,9 +258,10 @@ int main(int argc, char** argv) {
       throw std::runtime_error("influence_bench: unexpected Python output:\n" + python_output);
     }
     timeCpp();
-    const double python_rate = python.at("samples_per_second").get<double>();
-    const double pipeline_rate = static_cast<double>(n) / fastest(pipeline_times);
-    const double cpp_rate = static_cast<double>(n) / fastest(encoded_times);
+    }
+    const double python_rate = python_side ? python.at("samples_per_second").get<double>() : 0.0;
+    double pipeline_rate = python_side ? static_cast<double>(n) / fastest(pipeline_times) : 0.0;
+    double cpp_rate = python_side ? static_cast<double>(n) / fastest(encoded_times) : 0.0;
 
     // One epoch of the same architecture at the downstream batch (docs/algorithm.md: 256), no
     // validation.
@@ -239,6 +275,92 @@ int main(int argc, char** argv) {
     epoch.print_progress = false;
     ftncfm::models::TrainingSet epoch_set{&data, data.train_indices, nullptr, {}};
     const double epoch_seconds = ftncfm::models::train(epoch_set, epoch).seconds;
+
+    // Issue 16 items 1 and 2, in epochs of the run above (same threads, same process): scoring all
+    // N by each method against the same s_val, and s_val of every task with R = 4 in one batched
+    // solve (shared minibatches and scale) beside task by task (seed + t, the earlier layout).
+    json methods = json::object();
+    std::vector<int64_t> task_of_sample;
+    {
+      std::map<std::string, int64_t> task_ids;
+      for (auto i : train) {
+        const auto& name = data.samples[static_cast<size_t>(i)].task;
+        task_ids.emplace(name, static_cast<int64_t>(task_ids.size()));
+        task_of_sample.push_back(task_ids.at(name));
+      }
+    }
+    std::vector<double> exact_scores;
+    std::string fastest_method;
+    double fastest_method_seconds = 0.0;
+    for (auto method : {fi::ScoringMethod::kExact, fi::ScoringMethod::kForward,
+                        fi::ScoringMethod::kCentralDifference}) {
+      fi::ScoringOptions options = scoring;
+      options.method = method;
+      std::vector<double> times, method_scores;
+      for (int r = 0; r < repeats; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        method_scores = fi::directionalDerivatives(problem, s_val, train, options);
+        times.push_back(secondsSince(t0));
+      }
+      if (method == fi::ScoringMethod::kExact) {
+        exact_scores = method_scores;
+        if (!python_side) pipeline_rate = cpp_rate = static_cast<double>(n) / fastest(times);
+      }
+      const double seconds = median(times);
+      json entry = {{"seconds_median", seconds},
+                    {"epochs", seconds / epoch_seconds},
+                    {"pearson_vs_exact", fi::pearsonCorrelation(exact_scores, method_scores)},
+                    {"elite_overlap_vs_exact",
+                     eliteOverlap(exact_scores, method_scores, task_of_sample)},
+                    {"runs", times}};
+      if (method == fi::ScoringMethod::kCentralDifference) {
+        entry["relative_step"] = options.relative_step;
+      }
+      methods[fi::scoringMethodName(method)] = entry;
+      std::cout << "scoring " << fi::scoringMethodName(method) << ": " << seconds << " s ("
+                << seconds / epoch_seconds << " epochs)" << std::endl;
+      const bool valid = entry["pearson_vs_exact"].get<double>() >= 0.9999 &&
+                         entry["elite_overlap_vs_exact"].get<double>() >= 0.99;
+      if (valid && (fastest_method.empty() || seconds < fastest_method_seconds)) {
+        fastest_method = fi::scoringMethodName(method);
+        fastest_method_seconds = seconds;
+      }
+    }
+
+    std::vector<std::string> task_names;
+    std::vector<at::Tensor> g_vals;
+    for (const auto& name : tasks) {
+      std::vector<int64_t> task_validation;
+      for (size_t i : data.validation_indices) {
+        if (data.samples[i].task == name) task_validation.push_back(static_cast<int64_t>(i));
+      }
+      task_names.push_back(name);
+      g_vals.push_back(fi::meanLossGradient(problem, task_validation));
+    }
+    fi::LissaParams all_tasks = lissa;
+    all_tasks.repeats = 4;
+    std::vector<double> batched_times;
+    double shared_scale = 0.0;
+    for (int r = 0; r < std::max(1, repeats / 2); ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto solved = fi::lissaInverseHvps(problem, g_vals, train, all_tasks);
+      batched_times.push_back(secondsSince(t0));
+      shared_scale = solved.front().scale;
+    }
+    double task_by_task_seconds = 0.0;
+    if (python_side) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (size_t t = 0; t < g_vals.size(); ++t) {
+        auto one = all_tasks;
+        one.seed = all_tasks.seed + t;
+        fi::lissaInverseHvp(problem, g_vals[t], train, one);
+      }
+      task_by_task_seconds = secondsSince(t0);
+    }
+    const double s_val_all_seconds = median(batched_times);
+    std::cout << "s_val, " << g_vals.size() << " tasks, R = 4: batched " << s_val_all_seconds
+              << " s (" << s_val_all_seconds / epoch_seconds << " epochs), task by task "
+              << task_by_task_seconds << " s" << std::endl;
 
     std::ostringstream notes;
     notes << "Default guide model: PolicyNet with ModelConfig defaults, " << guide_note.str()
@@ -259,18 +381,48 @@ int main(int argc, char** argv) {
              "with the same "
              "weights and inputs, run as a child process. epoch: one AdamW pass over the training "
              "samples, batch 256, no validation. Same environment both sides (threads, "
-             "OMP_WAIT_POLICY, malloc tunables: see environment).";
+             "OMP_WAIT_POLICY, malloc tunables: see environment). scoring_methods: all "
+          << n << " training samples against that s_val by each ScoringMethod through "
+             "makePolicyProblem, median of "
+          << repeats
+          << " runs, agreement with the exact (double-backward) scores: Pearson and the overlap "
+             "of the per-task top-5 % elites; scoring_method / scoring_epochs: the fastest method "
+             "that passes Pearson >= 0.9999 and overlap >= 0.99. s_val_epochs: every task's s_val "
+             "(R = 4, the other LiSSA settings the defaults, incl. g_val outside the timing and the "
+             "one shared scale estimate inside) by one batched solve, median of "
+          << std::max(1, repeats / 2)
+          << " runs; task_by_task_seconds: the same tasks one at a time (seed + t), once. Epochs "
+             "are of this data set: on a small set the s_val figure in epochs is large, since "
+             "s_val's cost does not grow with N.";
     json j;
     j["s_val_seconds"] = fastest(s_val_times);
     j["cpp_samples_per_second"] = cpp_rate;
-    j["python_samples_per_second"] = python_rate;
-    j["ratio"] = cpp_rate / python_rate;
+    if (python_side) {
+      j["python_samples_per_second"] = python_rate;
+      j["ratio"] = cpp_rate / python_rate;
+    }
     j["epoch_seconds"] = epoch_seconds;
     j["cpp_pipeline_samples_per_second"] = pipeline_rate;
-    j["python_forward_max_abs_difference"] = python.at("forward_max_abs_difference");
-    j["python_max_relative_score_difference"] = python.at("max_relative_score_difference");
-    j["encoded_vs_pipeline_max_relative_score_difference"] =
-        largest > 0.0 ? encoded_difference / largest : 0.0;
+    j["scoring_method"] = fastest_method;
+    j["scoring_epochs"] = fastest_method_seconds / epoch_seconds;
+    j["scoring_methods"] = methods;
+    j["s_val_method"] = "batched: lissaInverseHvps, all tasks on shared minibatches, one scale";
+    j["s_val_epochs"] = s_val_all_seconds / epoch_seconds;
+    j["s_val_all_tasks"] = {{"tasks", task_names},
+                            {"repeats", all_tasks.repeats},
+                            {"depth", all_tasks.depth},
+                            {"minibatch_size", all_tasks.minibatch_size},
+                            {"scale", shared_scale},
+                            {"batched_seconds_median", s_val_all_seconds},
+                            {"batched_runs", batched_times},
+                            {"task_by_task_seconds",
+                             python_side ? json(task_by_task_seconds) : json()}};
+    if (python_side) {
+      j["python_forward_max_abs_difference"] = python.at("forward_max_abs_difference");
+      j["python_max_relative_score_difference"] = python.at("max_relative_score_difference");
+      j["encoded_vs_pipeline_max_relative_score_difference"] =
+          largest > 0.0 ? encoded_difference / largest : 0.0;
+    }
     j["model"] = {{"image_encoder", model.config().image_encoder},
                   {"parameters", model.parameterCount()},
                   {"guide", guide_note.str()}};
@@ -283,7 +435,7 @@ int main(int argc, char** argv) {
     j["runs"] = {{"s_val_seconds", s_val_times},
                  {"cpp_encoded_seconds", encoded_times},
                  {"cpp_pipeline_seconds", pipeline_times},
-                 {"python_seconds", python.at("run_seconds")},
+                 {"python_seconds", python_side ? python.at("run_seconds") : json()},
                  {"export_seconds", export_seconds}};
     j["environment"] = {{"threads", threads},
                         {"OMP_WAIT_POLICY", envOr("OMP_WAIT_POLICY", "unset")},
