@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS ftncfm_core ftncfm_msgs ftncfm_ros ftncfm_ingest
-  ftncfm_models ftncfm_sim roscpp actionlib)
+  ftncfm_models ftncfm_sim roscpp actionlib sensor_msgs visualization_msgs)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(mujoco REQUIRED)  # ftncfm_sim's imported MuJoCo target (not exported by catkin)
 find_package(Torch REQUIRED)
@@ -35,6 +35,25 @@ install(TARGETS pipeline_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATI
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
+# The feature embedding for rviz (docs/rviz.md): PCA and scene ROS-free (Eigen), the messages and
+# embedding_node on top; neither needs LibTorch (features arrive as FeatureChunk messages).
+find_package(Eigen3 REQUIRED)
+add_library(ftncfm_embedding src/embedding_pca.cpp src/embedding_scene.cpp)
+target_include_directories(ftncfm_embedding PUBLIC include)
+target_include_directories(ftncfm_embedding SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
+add_library(ftncfm_embedding_ros src/embedding_messages.cpp src/embedding_node.cpp)
+target_include_directories(ftncfm_embedding_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(ftncfm_embedding_ros PUBLIC ftncfm_embedding ${ftncfm_ros_LIBRARIES}
+  ${roscpp_LIBRARIES})
+add_dependencies(ftncfm_embedding_ros ${catkin_EXPORTED_TARGETS})
+add_executable(embedding_node src/nodes/embedding_node_main.cpp)
+target_link_libraries(embedding_node ftncfm_embedding_ros)
+install(TARGETS ftncfm_embedding ftncfm_embedding_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS embedding_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
 # Launches that wire nodes of several packages (single-node launches live with their nodes).
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -50,6 +69,14 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_pipeline test/pipeline.test test/test_pipeline.cpp)
   target_link_libraries(test_pipeline ftncfm_pipeline_ros)
+
+  # The embedding: PCA, scene and messages (gtest); the node's clouds, bars and summary over ROS,
+  # and the rqt_plot field paths by `rostopic echo -p` (rostests).
+  catkin_add_gtest(test_embedding test/test_embedding.cpp)
+  target_link_libraries(test_embedding ftncfm_embedding_ros gtest_main)
+  add_rostest_gtest(test_embedding_node test/embedding.test test/test_embedding_node.cpp)
+  target_link_libraries(test_embedding_node ftncfm_embedding_ros)
+  add_rostest(test/plotting.test)
 
   # The workspace's layering: every package depends only on packages above it (no cycles).
   set(layers_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/layers-package_layers.xml)

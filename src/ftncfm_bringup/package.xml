@@ -14,6 +14,11 @@
   <depend>ftncfm_ingest</depend>
   <depend>roscpp</depend>
   <depend>actionlib</depend>
+  <!-- embedding_node (rviz): clouds, bars; PCA with Eigen -->
+  <depend>sensor_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <build_depend>eigen</build_depend>
+  <exec_depend>rviz</exec_depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <exec_depend>ftncfm_contrast</exec_depend>
   <exec_depend>ftncfm_distill</exec_depend>
