@@ -16,7 +16,7 @@ CATKIN_ARGS = --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(CURDIR)/$(DEVEL_DIR) 
   -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES='$(PACKAGES)' -j$(JOBS)
 
-.PHONY: setup build demo test check-install bench baseline lint format clean
+.PHONY: setup build demo test check-install bench baseline fuzz lint format clean
 setup:
 	@bash scripts/setup.sh
 
@@ -39,6 +39,11 @@ bench: build
 # The full-data baseline study (resumable; hours on 2 cores): docs/results/full_data.json.
 baseline: build
 	@bash scripts/with-ros.sh bash scripts/full_data_baseline.sh
+
+# libFuzzer (Debian's clang) over ingest's message decoding for FUZZ_SECONDS (default 300);
+# `make test` runs the bounded seeded version (docs/reliability.md).
+fuzz: build
+	@bash scripts/with-ros.sh bash scripts/fuzz-ingest.sh $(BUILD_DIR) $(DEVEL_DIR)
 
 lint: setup
 	@bash scripts/with-ros.sh catkin_lint -W1 src

@@ -26,6 +26,8 @@ add_library(ftncfm_ingest
   src/serialized_bounds.cpp
   src/message_definition.cpp
   src/numeric_field_reader.cpp
+  src/decode_fuzz.cpp
+  src/fuzz_seeds.cpp
   src/episode_assembly.cpp
   src/object_pose_buffer.cpp
   src/image_decode.cpp
@@ -57,6 +59,10 @@ set_target_properties(ftncfm_ingest_cli PROPERTIES OUTPUT_NAME ftncfm_ingest)
 target_link_libraries(ftncfm_ingest_cli ftncfm_ingest)
 add_executable(ingest_bench src/tools/ingest_bench.cpp)
 target_link_libraries(ingest_bench ftncfm_ingest)
+# The seed inputs of the decode fuzzers (scripts/fuzz-ingest.sh).
+add_executable(ingest_fuzz_seeds src/tools/ingest_fuzz_seeds.cpp)
+target_include_directories(ingest_fuzz_seeds PRIVATE src)
+target_link_libraries(ingest_fuzz_seeds ftncfm_ingest)
 
 install(TARGETS ftncfm_ingest ftncfm_ingest_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -69,13 +75,17 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   foreach(test_name test_ingest_parts test_bag_ingest test_sample_bag_writer
-      test_serialized_bounds test_numeric_field_reader)
+      test_serialized_bounds test_numeric_field_reader test_decode_fuzz)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     # The tests encode images themselves (cv::imencode) to feed the decoder.
     target_include_directories(${test_name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(${test_name} ftncfm_ingest ${OpenCV_LIBS} gtest_main)
   endforeach()
   target_include_directories(test_serialized_bounds PRIVATE src)  # an internal header
+  # The bounded fuzz run: seeded mutations and the libFuzzer corpus of `make fuzz`.
+  target_include_directories(test_decode_fuzz PRIVATE src)
+  target_compile_definitions(test_decode_fuzz PRIVATE
+                             FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz_corpus")
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_ingest_defaults test/ingest_defaults.test test/test_ingest_defaults.cpp)

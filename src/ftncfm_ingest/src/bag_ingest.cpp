@@ -8,6 +8,7 @@
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
+#include <boost/make_shared.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -66,10 +67,7 @@ std::string IngestReport::summary() const {
 
 namespace {
 
-// Deserializes after checking every length field against the bytes the message has (a corrupt
-// length would otherwise allocate what it says, or overrun): every decode error becomes an
-// std::invalid_argument, which the caller turns into an IngestError with bag, topic, time and
-// episode under the bad-episode policy.
+// A message's serialized bytes, as recorded.
 std::vector<uint8_t> messageBytes(const rosbag::MessageInstance& m) {
   std::vector<uint8_t> bytes(m.size());
   ros::serialization::OStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
@@ -77,18 +75,14 @@ std::vector<uint8_t> messageBytes(const rosbag::MessageInstance& m) {
   return bytes;
 }
 
+// Deserializes after checking every length field against the bytes the message has (a corrupt
+// length would otherwise allocate what it says, or overrun): every decode error becomes an
+// std::invalid_argument, which the caller turns into an IngestError with bag, topic, time and
+// episode under the bad-episode policy.
 template <typename T>
 boost::shared_ptr<T> instantiate(const rosbag::MessageInstance& m) {
   const std::vector<uint8_t> bytes = messageBytes(m);
-  checkSerializedBounds(m.getDataType(), bytes.data(), bytes.size());
-  boost::shared_ptr<T> msg;
-  try {
-    msg = m.instantiate<T>();
-  } catch (const std::exception& e) {  // ros::serialization::StreamOverrunException & co.
-    throw std::invalid_argument("cannot deserialize a " + m.getDataType() + ": " + e.what());
-  }
-  if (!msg) throw std::invalid_argument("cannot deserialize a " + m.getDataType());
-  return msg;
+  return boost::make_shared<T>(deserializeChecked<T>(bytes.data(), bytes.size()));
 }
 
 namespace fs = std::filesystem;

@@ -65,6 +65,42 @@ Image fromRgbMat(const cv::Mat& rgb) {
   return image;
 }
 
+// A few kilobytes of PNG or JPEG can claim a picture of gigabytes: the size in the file's header
+// is checked before anything is decoded. 2^25 pixels is more than an 8K camera gives.
+constexpr uint64_t kMaxCompressedPixels = uint64_t{1} << 25;
+
+uint32_t bigEndian(const uint8_t* p, int bytes) {
+  uint32_t v = 0;
+  for (int i = 0; i < bytes; ++i) v = (v << 8) | p[i];
+  return v;
+}
+
+// Width x height from a PNG IHDR or a JPEG start-of-frame marker; 0 when not found (then the
+// decoder itself will refuse the data).
+uint64_t headerPixels(const uint8_t* data, size_t size, bool png) {
+  if (png) return size >= 24 ? uint64_t{bigEndian(data + 16, 4)} * bigEndian(data + 20, 4) : 0;
+  size_t at = 2;
+  while (at + 4 <= size && data[at] == 0xFF) {
+    const uint8_t marker = data[at + 1];
+    if (marker == 0xFF) {  // fill byte
+      ++at;
+      continue;
+    }
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD9)) {  // markers without a length
+      at += 2;
+      continue;
+    }
+    const bool frame = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 &&
+                       marker != 0xCC;
+    if (frame) {
+      return at + 9 <= size ? uint64_t{bigEndian(data + at + 5, 2)} * bigEndian(data + at + 7, 2)
+                            : 0;
+    }
+    at += 2 + bigEndian(data + at + 2, 2);
+  }
+  return 0;
+}
+
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
   const auto e = s.find_last_not_of(" \t");
@@ -133,6 +169,12 @@ Image decodeCompressedImage(const std::string& format, const uint8_t* data, size
         "compressed image (format '" + format + "') is neither JPEG (FF D8) nor PNG (89 50 4E 47)" +
         (claims_known ? std::string()
                       : ": codec '" + codec + "' is not supported (JPEG and PNG are)"));
+  }
+  const uint64_t pixels = headerPixels(data, size, png);
+  if (pixels > kMaxCompressedPixels) {
+    throw std::invalid_argument(std::string(jpeg ? "JPEG" : "PNG") + " header (format '" + format +
+                                "') claims " + std::to_string(pixels) + " pixels, more than " +
+                                std::to_string(kMaxCompressedPixels) + ": corrupt");
   }
   const bool mono = source == "mono8" || packed == "mono8";
   const cv::Mat buffer(1, static_cast<int>(size), CV_8UC1, const_cast<uint8_t*>(data));

@@ -46,7 +46,9 @@ void compilePath(const MessageDefinition& d, const std::string& path, size_t pat
     const size_t dot = path.find('.', start);
     const bool last = dot == std::string::npos;
     const std::string step = path.substr(start, last ? std::string::npos : dot - start);
-    const auto [name, index] = splitStep(step, path);
+    const auto split = splitStep(step, path);
+    const std::string& name = split.first;
+    const std::optional<uint32_t>& index = split.second;
     const auto& fields = d.type(type).fields;
     const auto field = std::find_if(fields.begin(), fields.end(),
                                     [&](const MessageField& f) { return f.name == name; });

@@ -4,8 +4,11 @@
 // against the bytes that remain first. Internal to ftncfm_ingest.
 #pragma once
 
+#include <ros/serialization.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 namespace ftncfm::ingest {
@@ -17,5 +20,21 @@ bool hasKnownLayout(const std::string& datatype);
 // Throws std::invalid_argument ("corrupt sensor_msgs/JointState message: ...") when a length
 // field asks for more bytes than remain, or the message is shorter than its fixed fields.
 void checkSerializedBounds(const std::string& datatype, const uint8_t* data, size_t size);
+
+// A message of a known type from its serialized bytes, lengths checked first: every failure is
+// an std::invalid_argument saying what (ingest adds bag, topic, time and episode).
+template <typename T>
+T deserializeChecked(const uint8_t* data, size_t size) {
+  const std::string type = ros::message_traits::DataType<T>::value();
+  checkSerializedBounds(type, data, size);
+  T msg;
+  try {
+    ros::serialization::IStream in(const_cast<uint8_t*>(data), static_cast<uint32_t>(size));
+    ros::serialization::deserialize(in, msg);
+  } catch (const std::exception& e) {  // ros::serialization::StreamOverrunException & co.
+    throw std::invalid_argument("cannot deserialize a " + type + ": " + e.what());
+  }
+  return msg;
+}
 
 }  // namespace ftncfm::ingest

@@ -1,6 +1,8 @@
 // The ROS-free parts of ingest: image decoding, stream sampling, object poses, tasks, the split,
 // parameters.
 #include <gtest/gtest.h>
+
+#include <cstring>
 #include <unistd.h>
 
 #include <cmath>
@@ -450,6 +452,30 @@ TEST(IngestParams, SetParsesAndRejects) {
   p.set("tf_topic", {""});  // no object poses: no world frame needed
   EXPECT_NO_THROW(p.validate());
   EXPECT_GE(IngestParams::names().size(), 27u);
+}
+
+}  // namespace
+}  // namespace ftncfm::ingest
+
+namespace ftncfm::ingest {
+namespace {
+
+// A few hundred bytes of PNG whose header claims 100000 x 100000 pixels: refused from the header
+// before the decoder allocates 30 GB.
+TEST(ImageDecode, ACompressedImageClaimingAHugeSizeIsRefusedBeforeDecoding) {
+  std::vector<uint8_t> png;
+  ASSERT_TRUE(cv::imencode(".png", cv::Mat(2, 2, CV_8UC3, cv::Scalar(1, 2, 3)), png));
+  const uint8_t huge[4] = {0x00, 0x01, 0x86, 0xA0};  // 100000, big-endian
+  std::memcpy(png.data() + 16, huge, 4);
+  std::memcpy(png.data() + 20, huge, 4);
+  try {
+    decodeCompressedImage("rgb8; png compressed bgr8", png.data(), png.size());
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "PNG header (format 'rgb8; png compressed bgr8') claims 10000000000 pixels, more "
+              "than 33554432: corrupt");
+  }
 }
 
 }  // namespace
