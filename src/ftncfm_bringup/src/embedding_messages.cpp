@@ -65,7 +65,7 @@ std_msgs::ColorRGBA rainbow(double value) {
 visualization_msgs::MarkerArray taskWeightBars(const EmbeddingScene& scene,
                                                const std_msgs::Header& header, double max_height) {
   visualization_msgs::MarkerArray bars;
-  const double spacing = 0.4, side = 0.25, y0 = -3.0;
+  const double spacing = 1.6, side = 0.3, y0 = -3.0;  // m: room for each label
   const size_t n = scene.task_weights.size();
   for (size_t t = 0; t < n; ++t) {
     const TaskWeight& task = scene.task_weights[t];
