@@ -190,12 +190,14 @@ PipelineOutcome PipelineRunner::run() {
   const std::vector<std::string> bags = ingest::expandBagPaths(bag_inputs);
 
   // --- ingest -------------------------------------------------------------------------------------
+  // segmentation "" = the ingest node's; a coreset bag holds one marked episode per sample.
   const auto ingestStage = [&](const std::string& name, const std::vector<std::string>& inputs,
-                               const std::string& cache) {
+                               const std::string& cache, const std::string& segmentation) {
     StageKey key{name, {}, {{"image_topic", options_.image_topic},
                             {"action_topic", options_.action_topic},
                             {"instruction_topic", options_.instruction_topic},
-                            {"joint_state_topics", joined(options_.joint_state_topics)}}};
+                            {"joint_state_topics", joined(options_.joint_state_topics)},
+                            {"segmentation", segmentation}}};
     for (const std::string& bag : inputs) key.inputs["bag " + bag] = fileChecksum(bag);
     stage(
         name, key,
@@ -206,6 +208,7 @@ PipelineOutcome PipelineRunner::run() {
           goal.action_topic = options_.action_topic;
           goal.instruction_topic = options_.instruction_topic;
           goal.joint_state_topics = options_.joint_state_topics;
+          goal.segmentation = segmentation;
           goal.cache_path = cache;
           const auto result = callStageAction<ftncfm_msgs::IngestBagsAction>(
               name, actions_.ingest, goal, timeout, progressOf(name));
@@ -214,7 +217,7 @@ PipelineOutcome PipelineRunner::run() {
         [&] { return std::vector<std::string>{cache}; });
     return fileChecksum(cache);
   };
-  const std::string dataset_id = ingestStage("ingest", bags, layout_.dataset);
+  const std::string dataset_id = ingestStage("ingest", bags, layout_.dataset, "");
 
   // --- guide model ----------------------------------------------------------------------------------
   const auto train = [&](const std::string& name, const std::string& dataset,
@@ -280,8 +283,9 @@ PipelineOutcome PipelineRunner::run() {
           ftncfm_msgs::RefineWeightsGoal goal;
           goal.dataset_path = layout_.dataset;
           goal.model_path = layout_.guide;
-          // Stage 1 ran now: its records come over the coordinator's latched ~records topic.
-          goal.influence_path = outcome_.stages_run.count("influence") ? "" : layout_.influence;
+          // Always the file: contrast_node's topic path keeps the message's sample_index (0, the
+          // message has none) and refuses every record but sample 0's (ContrastJob's check).
+          goal.influence_path = layout_.influence;
           goal.override_beta = true;
           goal.beta = options_.beta;
           goal.override_seed = true;
@@ -336,7 +340,7 @@ PipelineOutcome PipelineRunner::run() {
   distill("distill", options_.method, layout_.coreset_dir,
           outcome_.stages_run.count("counterexamples") > 0);
   const std::string coreset_id = ingestStage("coreset_ingest", {layout_.coreset_bag},
-                                             layout_.coreset_dataset);
+                                             layout_.coreset_dataset, "markers");
   outcome_.outputs["coreset_bag"] = layout_.coreset_bag;
   outcome_.outputs["coreset_manifest"] = layout_.coreset_manifest;
   outcome_.outputs["coreset_dataset"] = layout_.coreset_dataset;
@@ -362,7 +366,7 @@ PipelineOutcome PipelineRunner::run() {
   if (options_.random_subset) {
     distill("random_subset", "random", layout_.random_dir, false);
     const std::string random_id =
-        ingestStage("random_ingest", {layout_.random_bag}, layout_.random_dataset);
+        ingestStage("random_ingest", {layout_.random_bag}, layout_.random_dataset, "markers");
     trainStage("train_random", layout_.random_dataset, random_id, layout_.dataset,
                layout_.random_policy, options_.downstream_max_steps,
                options_.downstream_budget_steps);

@@ -151,6 +151,7 @@ TEST(Pipeline, EndToEndResumesAfterTheDistillNodeIsKilled) {
   fs::rename(refined_away, layout.refined);
   ingest::IngestParams params;
   params.bag_paths = {result.output_bag};
+  params.segmentation = ingest::Segmentation::kMarkers;  // as the pipeline ingests a coreset
   EXPECT_EQ(datasetId(ingest::ingestBags(params).dataset), datasetId(coreset))
       << "the resumed coreset differs from an uninterrupted one";
 }

@@ -122,6 +122,7 @@ int IngestNode::serveAction() {
                   if (!goal.joint_state_topics.empty()) {
                     params.joint_state_topics = goal.joint_state_topics;
                   }
+                  if (!goal.segmentation.empty()) params.set("segmentation", {goal.segmentation});
                   const CacheWritten written = ingestToCache(
                       params, goal.cache_path,
                       [&](const Progress& progress, const std::string&) { sink(progress); },
