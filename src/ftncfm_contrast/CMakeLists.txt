@@ -49,7 +49,7 @@ target_link_libraries(ftncfm_counterexample_figure ftncfm_counterexamples ${Open
 
 # Stage 2 as a job (ROS-free; gradients through ftncfm_influence's engine, LibTorch inside) and
 # its command; the node (contrast_node) on top.
-add_library(ftncfm_contrast_job src/contrast_job.cpp src/contrast_params.cpp)
+add_library(ftncfm_contrast_job src/contrast_job.cpp src/contrast_params.cpp src/contrast_journal.cpp)
 target_include_directories(ftncfm_contrast_job SYSTEM PUBLIC ${ftncfm_influence_INCLUDE_DIRS})
 target_link_libraries(ftncfm_contrast_job PUBLIC ftncfm_counterexamples ${ftncfm_influence_LIBRARIES}
   ${TORCH_LIBRARIES})

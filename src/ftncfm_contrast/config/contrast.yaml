@@ -25,7 +25,17 @@ seed: 0                  # placements and substitutes (each elite draws from see
 scale_up: 2.5            # size scaling factor up (the paper's "large factor")
 scale_down: 0.4          # size scaling factor down
 min_displacement: 0.08   # m: position change moves the key object at least this far
+clearance: 0.02          # m: free space around a placed or enlarged object's footprint
+placement_tries: 500     # random candidate places of position and twin
+attempts: 3              # variants (and seeds) tried per template before the next template
+
+# --- validation on the simulator (counterexample_validation.h) ----------------------------------
 action_threshold: 0.05   # m/s: the expert's action in V' must differ from the recorded A by more
+gripper_threshold: 1.0   # gripper command difference that contradicts A (open vs closed is 2)
+reproduce_tolerance: 0.02          # m/s: expert phases this close to A on the unmodified scene are
+gripper_reproduce_tolerance: 0.5   # the ones it may have been in (and this close in gripper command)
+max_penetration: 0.005   # m: deepest contact allowed for a changed body
+settle_steps: 3          # control periods settled (arm held, A's gripper command) before the checks
 
 # --- compute -------------------------------------------------------------------------------------
 render_backend: auto     # auto (EGL, then OSMesa) | egl | osmesa

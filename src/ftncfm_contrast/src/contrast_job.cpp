@@ -12,12 +12,14 @@
 #include <ATen/Parallel.h>
 #include <nlohmann/json.hpp>
 
+#include "ftncfm_contrast/contrast_journal.h"
 #include "ftncfm_contrast/counterexample_generator.h"
 #include "ftncfm_contrast/data_dir.h"
 #include "ftncfm_contrast/instruction_parser.h"
 #include "ftncfm_contrast/language_counterexample.h"
 #include "ftncfm_contrast/parse_json.h"
 #include "ftncfm_contrast/scene_rebuild.h"
+#include "ftncfm_core/checksum.h"
 #include "ftncfm_influence/influence_engine.h"
 #include "ftncfm_sim/seeded_random.h"
 
@@ -57,6 +59,18 @@ void ContrastJobParams::validateOptions() const {
   }
   if (chunk_size == 0) throw std::invalid_argument("chunk_size must be positive");
   if (threads <= 0) throw std::invalid_argument("threads must be positive");
+  if (attempts < 1) throw std::invalid_argument("attempts must be at least 1");
+  const auto positive = [](double v, const char* name) {
+    if (!(v > 0) || !std::isfinite(v)) {
+      throw std::invalid_argument(std::string(name) + " must be a positive number");
+    }
+  };
+  positive(template_params.scale_up, "scale_up");
+  positive(template_params.scale_down, "scale_down");
+  positive(validation.action_threshold, "action_threshold");
+  if (template_params.placement_tries < 1) {
+    throw std::invalid_argument("placement_tries must be at least 1");
+  }
   if (render_width <= 0 || render_height <= 0) {
     throw std::invalid_argument("render_width and render_height must be positive");
   }
@@ -192,6 +206,7 @@ struct ContrastJob::Impl {
       r.render(rebuilt.spec, rebuilt.joint_positions, s.obs.image.width, s.obs.image.height);
       GeneratorParams generator;
       generator.count = count;
+      generator.attempts = params.attempts;
       generator.templates = params.template_params;
       generator.validation = params.validation;
       std::vector<TemplateAttempt> attempts;
@@ -241,6 +256,81 @@ struct ContrastJob::Impl {
     return made;
   }
 
+  // One elite's counterexamples and scores, timed into the stats.
+  JournalEntry computeEntry(uint32_t record,
+                            const std::map<std::string, std::vector<size_t>>& validation,
+                            const CounterexampleSink& on_counterexample) {
+    const auto& row = records.records[record];
+    const uint64_t seed = sim::SeededRandom(params.seed, "contrast/" + row.id.str()).next();
+    auto t0 = Clock::now();
+    Made made = make(row.sample_index, params.templates, params.counterexamples_per_elite, seed);
+    stats.rebuild_render_seconds += secondsSince(t0);
+    JournalEntry entry;
+    entry.record = record;
+    entry.kind = made.kind;
+    entry.attempts = made.attempts;
+    if (made.kind == "none") {
+      entry.description = made.reason;
+      return entry;
+    }
+    t0 = Clock::now();
+    auto g = g_test.find(row.task);
+    if (g == g_test.end()) {
+      const auto v = validation.find(row.task);
+      if (v == validation.end()) {
+        throw std::runtime_error("task '" + row.task +
+                                 "' has no validation samples: g_test needs them");
+      }
+      g = g_test.emplace(row.task, engine.meanGradient(v->second)).first;
+    }
+    entry.score_i = engine.score({row.sample_index}, g->second, 1).front();
+    std::vector<Sample> samples;
+    for (const auto& cx : made.counterexamples) {
+      samples.push_back(cx.sample);
+      entry.templates.push_back(cx.template_name);
+    }
+    entry.score_contrast = engine.scoreSamples(samples, g->second, params.chunk_size);
+    entry.counterexamples = static_cast<uint32_t>(samples.size());
+    stats.gradient_seconds += secondsSince(t0);
+    entry.description = made.counterexamples.front().description;
+    if (on_counterexample) on_counterexample(view(row.sample_index, made));
+    return entry;
+  }
+
+  std::string journalPath() const {
+    return params.output_path.empty() ? "" : params.output_path + ".journal";
+  }
+
+  // Everything an elite's outcome depends on (not the refinement settings).
+  std::string journalKey() const {
+    std::string records_text;
+    for (const auto& r : records.records) {
+      records_text += r.id.str() + " " + std::to_string(r.sample_index) + (r.elite ? " e\n" : "\n");
+    }
+    const auto& t = params.template_params;
+    const auto& v = params.validation;
+    const nlohmann::json key = {
+        {"version", 1},
+        {"dataset_id", engine.datasetId()},
+        {"model", fileChecksum(params.model_path)},
+        {"records", hex64(fnv1a64(records_text))},
+        {"templates", params.templates},
+        {"counterexamples_per_elite", params.counterexamples_per_elite},
+        {"language", toString(params.language)},
+        {"template_params",
+         {t.scale_up, t.scale_down, t.min_displacement, t.clearance, t.placement_tries}},
+        {"validation_params",
+         {v.action_threshold, v.gripper_threshold, v.reproduce_tolerance,
+          v.gripper_reproduce_tolerance, v.max_penetration, v.settle_steps}},
+        {"attempts", params.attempts},
+        {"seed", params.seed},
+        {"render", {params.render_backend, params.render_width, params.render_height}},
+        {"lexicon", params.lexicon_dir.empty() ? defaultDataDir() : params.lexicon_dir},
+        {"chunk_size", params.chunk_size},
+        {"threads", params.threads}};
+    return key.dump();
+  }
+
   CounterexampleView view(size_t sample_index, const Made& made) {
     const Sample& s = data().samples[sample_index];
     CounterexampleView view;
@@ -282,6 +372,11 @@ const ContrastStats& ContrastJob::stats() const { return impl_->stats; }
 const std::vector<EliteContrastOutcome>& ContrastJob::outcomes() const {
   return impl_->outcomes;
 }
+void ContrastJob::removeJournal() {
+  const std::string path = impl_->journalPath();
+  if (!path.empty()) std::filesystem::remove(path);
+}
+
 const influence::InfluenceResults& ContrastJob::stageOneRecords() const {
   return impl_->records;
 }
@@ -322,16 +417,22 @@ influence::InfluenceResults ContrastJob::run(const ProgressSink& progress,
   };
   report("counterexamples", 0, elites.size());
 
+  ContrastJournal journal(m.journalPath(), m.journalKey());
+  m.stats.restored = static_cast<uint32_t>(journal.restored());
+
   std::vector<EliteContrast> contrasts;
   for (size_t e = 0; e < elites.size(); ++e) {
     cancel.throwIfCancelled();
     auto& row = out.records[elites[e]];
-    const uint64_t seed = sim::SeededRandom(m.params.seed, "contrast/" + row.id.str()).next();
-    auto t0 = Clock::now();
-    Made made = m.make(row.sample_index, m.params.templates, m.params.counterexamples_per_elite,
-                       seed);
-    m.stats.rebuild_render_seconds += secondsSince(t0);
-    for (const auto& a : made.attempts) {
+    const uint32_t record = static_cast<uint32_t>(elites[e]);
+    JournalEntry entry;
+    if (const JournalEntry* done = journal.find(record)) {
+      entry = *done;
+    } else {
+      entry = m.computeEntry(record, validation, on_counterexample);
+      journal.append(entry);
+    }
+    for (const auto& a : entry.attempts) {
       auto& st = m.stats.per_template[a.template_name];
       ++st.attempted;
       if (a.applicable) ++st.applicable;
@@ -341,53 +442,37 @@ influence::InfluenceResults ContrastJob::run(const ProgressSink& progress,
     EliteContrastOutcome outcome;
     outcome.record = elites[e];
     outcome.sample = row.sample_index;
-    outcome.kind = made.kind;
-    if (made.kind == "none") {
-      outcome.description = made.reason;
+    outcome.kind = entry.kind;
+    outcome.templates = entry.templates;
+    outcome.description = entry.description;
+    outcome.score_i = entry.score_i;
+    outcome.score_contrast = entry.score_contrast;
+    if (entry.kind == "none") {
       ++m.stats.unrefined;
       row.counterexample_template.clear();
-      row.counterexample_description = made.reason;
+      row.counterexample_description = entry.description;
     } else {
-      t0 = Clock::now();
-      auto g = m.g_test.find(row.task);
-      if (g == m.g_test.end()) {
-        const auto v = validation.find(row.task);
-        if (v == validation.end()) {
-          throw std::runtime_error("task '" + row.task + "' has no validation samples: g_test needs them");
-        }
-        g = m.g_test.emplace(row.task, m.engine.meanGradient(v->second)).first;
-      }
-      outcome.score_i = m.engine.score({row.sample_index}, g->second, 1).front();
-      std::vector<Sample> samples;
-      for (const auto& cx : made.counterexamples) {
-        samples.push_back(cx.sample);
-        outcome.templates.push_back(cx.template_name);
-      }
-      outcome.score_contrast = m.engine.scoreSamples(samples, g->second, m.params.chunk_size);
-      m.stats.gradient_seconds += secondsSince(t0);
-      outcome.description = made.counterexamples.front().description;
-      if (on_counterexample) on_counterexample(m.view(row.sample_index, made));
-      (made.kind == "scene" ? m.stats.scene : m.stats.language)++;
-      m.stats.counterexamples += static_cast<uint32_t>(samples.size());
+      (entry.kind == "scene" ? m.stats.scene : m.stats.language)++;
+      m.stats.counterexamples += entry.counterexamples;
       const double mean_c =
-          std::accumulate(outcome.score_contrast.begin(), outcome.score_contrast.end(), 0.0) /
-          static_cast<double>(outcome.score_contrast.size());
-      const bool original_more = outcome.score_i > mean_c;
+          std::accumulate(entry.score_contrast.begin(), entry.score_contrast.end(), 0.0) /
+          static_cast<double>(entry.score_contrast.size());
+      const bool original_more = entry.score_i > mean_c;
       if (original_more) ++m.stats.original_more_helpful;
-      for (const auto& name : outcome.templates) {
+      for (const auto& name : entry.templates) {
         auto& st = m.stats.per_template[name];
         ++st.used;
         if (original_more) ++st.original_more_helpful;
-        if (made.kind == "language") ++st.attempted, ++st.applicable, ++st.valid;
+        if (entry.kind == "language") ++st.attempted, ++st.applicable, ++st.valid;
       }
-      row.score_i = outcome.score_i;
+      row.score_i = entry.score_i;
       row.score_contrast = mean_c;
-      row.counterexample_template = outcome.templates.front();
-      row.counterexample_description = outcome.description;
+      row.counterexample_template = entry.templates.front();
+      row.counterexample_description = entry.description;
       EliteContrast c;
       c.sample = elites[e];
-      c.score_i = outcome.score_i;
-      c.score_contrast = outcome.score_contrast;
+      c.score_i = entry.score_i;
+      c.score_contrast = entry.score_contrast;
       contrasts.push_back(std::move(c));
     }
     m.outcomes.push_back(std::move(outcome));

@@ -115,6 +115,7 @@ ftncfm_msgs::RefineWeightsResult ContrastNode::run(const ftncfm_msgs::RefineWeig
   }
   const influence::InfluenceResults refined = job.run(progress, cancel, images);
   influence::writeInfluenceResults(refined, params.output_path);  // atomic
+  job.removeJournal();
   records_pub_.publish(toRos(refined));
   const ContrastStats& stats = job.stats();
   ROS_INFO_STREAM("contrast_node: " << stats.elites << " elites: " << stats.scene << " scene, "

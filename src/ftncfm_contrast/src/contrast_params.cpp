@@ -46,9 +46,23 @@ const std::map<std::string, Setter>& setters() {
       {"scale_down", [](auto& p, const auto& v) { p.template_params.scale_down = number(v); }},
       {"min_displacement",
        [](auto& p, const auto& v) { p.template_params.min_displacement = number(v); }},
+      {"clearance", [](auto& p, const auto& v) { p.template_params.clearance = number(v); }},
+      {"placement_tries",
+       [](auto& p, const auto& v) { p.template_params.placement_tries = static_cast<int>(count(v)); }},
+      {"attempts", [](auto& p, const auto& v) { p.attempts = static_cast<int>(count(v)); }},
       // Validation (counterexample_validation.h).
       {"action_threshold",
        [](auto& p, const auto& v) { p.validation.action_threshold = number(v); }},
+      {"gripper_threshold",
+       [](auto& p, const auto& v) { p.validation.gripper_threshold = number(v); }},
+      {"reproduce_tolerance",
+       [](auto& p, const auto& v) { p.validation.reproduce_tolerance = number(v); }},
+      {"gripper_reproduce_tolerance",
+       [](auto& p, const auto& v) { p.validation.gripper_reproduce_tolerance = number(v); }},
+      {"max_penetration",
+       [](auto& p, const auto& v) { p.validation.max_penetration = number(v); }},
+      {"settle_steps",
+       [](auto& p, const auto& v) { p.validation.settle_steps = static_cast<int>(count(v)); }},
   };
   return table;
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <numeric>
 #include <string>
@@ -144,6 +145,57 @@ TEST_F(ContrastJobTest, CancelStopsBetweenElites) {
                Cancelled);
   EXPECT_EQ(done_at_cancel, 1u);
   EXPECT_LT(job.outcomes().size(), fixture_->elites);
+}
+
+// A run stopped midway (cancel here; a kill leaves the same journal) and run again computes only
+// the rest and gives the uninterrupted run's records bit for bit; other settings discard it.
+TEST_F(ContrastJobTest, AnInterruptedRunResumesFromItsJournalToTheSameRecords) {
+  ContrastJobParams p = params();
+  p.output_path = tmp_->file("resume/refined.json");
+  CancelToken never;
+  influence::InfluenceResults uninterrupted;
+  std::string uninterrupted_summary;
+  {
+    ContrastJobParams q = p;
+    q.output_path.clear();  // no journal
+    ContrastJob job(q);
+    uninterrupted = job.run({}, never);
+    uninterrupted_summary = validationJson(job.stats());
+  }
+  {
+    ContrastJob job(p);
+    CancelToken cancel;
+    EXPECT_THROW(job.run(
+                     [&](const Progress& pr) {
+                       if (pr.stage == "counterexamples" && pr.done == 3) cancel.cancel();
+                     },
+                     cancel),
+                 Cancelled);
+  }
+  ASSERT_TRUE(std::filesystem::exists(p.output_path + ".journal"));
+  ContrastJob resumed(p);
+  const auto records = resumed.run({}, never);
+  EXPECT_EQ(resumed.stats().restored, 3u);
+  ASSERT_EQ(records.records.size(), uninterrupted.records.size());
+  for (size_t r = 0; r < records.records.size(); ++r) {
+    EXPECT_EQ(records.records[r].score_i, uninterrupted.records[r].score_i);
+    EXPECT_EQ(records.records[r].score_contrast, uninterrupted.records[r].score_contrast);
+    EXPECT_EQ(records.records[r].refined_weight, uninterrupted.records[r].refined_weight);
+    EXPECT_EQ(records.records[r].counterexample_template,
+              uninterrupted.records[r].counterexample_template);
+  }
+  EXPECT_EQ(validationJson(resumed.stats()), uninterrupted_summary);
+  resumed.removeJournal();
+  EXPECT_FALSE(std::filesystem::exists(p.output_path + ".journal"));
+
+  // Another counterexample seed: the journal of the first is not used.
+  ContrastJob first(p);
+  first.run({}, never);
+  ContrastJobParams other = p;
+  other.seed = p.seed + 1;
+  ContrastJob second(other);
+  second.run({}, never);
+  EXPECT_EQ(second.stats().restored, 0u);
 }
 
 TEST_F(ContrastJobTest, LanguageSwapsWhenForcedKeepTheImage) {

@@ -35,7 +35,9 @@ struct ContrastJobParams {
   std::string dataset_path;    // data set cache
   std::string model_path;      // guide checkpoint (stage 1's)
   std::string influence_path;  // stage-1 results file ("" when the records are given directly)
-  std::string output_path;     // where run()'s caller writes the refined records
+  // Where run()'s caller writes the refined records; run() keeps its resume journal beside it
+  // (output_path + ".journal", contrast_journal.h; "" = no journal).
+  std::string output_path;
   std::string lexicon_dir;     // the parser's data files ("" = defaultDataDir())
   RefinementParams refinement;
   std::vector<std::string> templates;  // scene templates to try in order ([] = the parse's order)
@@ -51,6 +53,8 @@ struct ContrastJobParams {
   int render_height = 128;
   uint32_t chunk_size = 64;             // samples per batched gradient dot product
   int threads = 1;                      // torch threads (set when the job is built)
+
+  int attempts = 3;                     // tries (variants, seeds) per template before the next
 
   // Throws std::invalid_argument naming the field (beta NaN or negative, gamma outside [0, 1],
   // zero counterexamples, an unknown template, a non-positive chunk size, ...): validateOptions()
@@ -86,6 +90,7 @@ struct ContrastStats {
   uint32_t scene = 0, language = 0, unrefined = 0;
   uint32_t original_more_helpful = 0;  // over refined elites: Score_i > Score_c
   uint32_t counterexamples = 0;
+  uint32_t restored = 0;                // elites taken from the resume journal
   double rebuild_render_seconds = 0.0;  // rebuild, templates, validation and rendering
   double gradient_seconds = 0.0;        // g_test per task and every Score_i / Score_c
   double seconds = 0.0;                 // the whole run, loading excluded
@@ -119,9 +124,13 @@ class ContrastJob {
 
   // Counterexamples and scores for every elite, then the refinement. Progress: stage
   // "counterexamples" (done/total = elites, with ETA), then "refine". Checks `cancel` after every
-  // elite (throws Cancelled; nothing is written: the caller writes the result).
+  // elite (throws Cancelled; only the journal is written: the caller writes the result). Elites
+  // in the journal of an earlier run with the same inputs and settings are not recomputed.
   influence::InfluenceResults run(const ProgressSink& progress, const CancelToken& cancel,
                                   const CounterexampleSink& on_counterexample = {});
+
+  // Deletes the resume journal; call it once the refined records are written.
+  void removeJournal();
 
   const ContrastStats& stats() const;
   const std::vector<EliteContrastOutcome>& outcomes() const;  // after run()

@@ -46,6 +46,10 @@ options (the contrast_node parameters of the same name, config/contrast.yaml):
   --scale-up F / --scale-down F size-scaling factors (defaults 2.5 / 0.4)
   --min-displacement M          position change: at least this far (m)
   --action-threshold V          expert oracle: minimum action difference (m/s, default 0.05)
+  and every other parameter of config/contrast.yaml as --name-with-dashes VALUE
+  (--attempts, --clearance, --placement-tries, --max-penetration, --settle-steps, ...)
+An interrupted run resumes: OUT.journal keeps each elite as it is done, and a rerun with the same
+inputs and counterexample settings computes only the rest (then deletes it).
   --chunk-size N                samples per batched gradient product
   --threads N                   torch threads (default 1)
   --validation-json FILE        also write {"elites", "fraction_original_more_helpful",
@@ -130,6 +134,7 @@ int main(int argc, char** argv) {
     const auto refined = job.run(progress, never);
     std::cerr << "\n";
     ftncfm::influence::writeInfluenceResults(refined, c.params.output_path);
+    job.removeJournal();
     const auto& st = job.stats();
     std::cout << "elites " << st.elites << ": scene " << st.scene << ", language " << st.language
               << ", unrefined " << st.unrefined << "; original more helpful for "
