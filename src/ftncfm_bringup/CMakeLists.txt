@@ -53,6 +53,8 @@ install(TARGETS ftncfm_embedding ftncfm_embedding_ros
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS embedding_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/embedding_demo_scene.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Launches that wire nodes of several packages (single-node launches live with their nodes).
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
