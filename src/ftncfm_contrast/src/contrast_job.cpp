@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include <ATen/Parallel.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "ftncfm_contrast/contrast_journal.h"
@@ -89,6 +90,15 @@ void ContrastJobParams::validate() const {
   require(dataset_path, "dataset_path");
   require(model_path, "model_path");
   if (!influence_path.empty()) require(influence_path, "influence_path");
+  if (!output_path.empty()) {
+    // The nearest existing folder of the output must be writable (missing ones are created).
+    fs::path dir = fs::absolute(output_path).parent_path();
+    while (!dir.empty() && !fs::exists(dir) && dir != dir.parent_path()) dir = dir.parent_path();
+    if (!fs::is_directory(dir) || ::access(dir.c_str(), W_OK) != 0) {
+      throw std::invalid_argument("output_path '" + output_path + "' cannot be written (" +
+                                  dir.string() + " is not a writable folder)");
+    }
+  }
 }
 
 namespace {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <numeric>
 #include <string>
@@ -245,6 +246,22 @@ TEST(ContrastJobParamsTest, BadOptionsAreRefusedBeforeAnyWork) {
   EXPECT_NO_THROW(p.validateOptions());
   p.dataset_path = "/nonexistent/data.ftds";
   EXPECT_THROW(p.validate(), std::invalid_argument);
+}
+
+TEST_F(ContrastJobTest, AnUnwritableOutputIsRefusedBeforeAnyWork) {
+  ContrastJobParams p = params();
+  // Under a regular file: no folder can be made there (tests may run as root, who writes anywhere).
+  const std::string file = tmp_->file("a_file");
+  std::ofstream(file) << "x";
+  p.output_path = file + "/refined.json";
+  try {
+    p.validate();
+    FAIL() << "an output under a regular file was accepted";
+  } catch (const std::invalid_argument& err) {
+    EXPECT_NE(std::string(err.what()).find("cannot be written"), std::string::npos) << err.what();
+  }
+  p.output_path = tmp_->file("new/folder/refined.json");
+  EXPECT_NO_THROW(p.validate());
 }
 
 }  // namespace
