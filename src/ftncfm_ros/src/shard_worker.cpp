@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <ftncfm_msgs/PipelineStatus.h>
+
 #include "ftncfm_ros/blob_transfer.h"
 
 namespace ftncfm_ros {
@@ -50,6 +52,7 @@ ShardWorker::ShardWorker(ros::NodeHandle& nh, const ShardWorkerParams& params)
     : params_(params),
       nh_(nh),
       cache_(params.work_dir),
+      diagnostics_(params.worker_id + ": work of " + params.coordinator),
       heartbeat_pub_(
           nh_.advertise<ftncfm_msgs::WorkerHeartbeat>(params.coordinator + "/heartbeats", 10)),
       heartbeat_timer_(nh_.createTimer(ros::Duration(1.0 / params.heartbeat_rate),
@@ -80,6 +83,16 @@ void ShardWorker::idle() {
   beat_.chunks_done = beat_.chunks_total = 0;
 }
 
+void ShardWorker::failed(const std::string& error) {
+  ROS_ERROR_STREAM(ros::this_node::getName() << " " << params_.worker_id << ": " << error);
+  ftncfm::Progress progress;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    progress.stage = beat_.job_id;
+  }
+  diagnostics_.update(ftncfm_msgs::PipelineStatus::FAILED, progress, error);
+}
+
 std::string ShardWorker::fetch(const std::string& checksum, uint64_t bytes) {
   return fetchBlob(nh_, service("fetch_blob"), cache_, checksum, bytes, params_.blob_piece_bytes);
 }
@@ -96,6 +109,19 @@ void ShardWorker::heartbeat(const ros::TimerEvent&) {
   }
   msg.header.stamp = ros::Time::now();
   heartbeat_pub_.publish(msg);
+  ftncfm::Progress progress;  // the heartbeat as diagnostics: stage = what and which shard
+  if (msg.state != ftncfm_msgs::WorkerHeartbeat::IDLE) {
+    const char* what = msg.state == ftncfm_msgs::WorkerHeartbeat::FETCHING  ? "fetching"
+                       : msg.state == ftncfm_msgs::WorkerHeartbeat::SCORING ? "scoring"
+                                                                            : "distilling";
+    progress.stage = std::string(what) + " " + msg.job_id + " shard " + std::to_string(msg.shard_id);
+    progress.done = msg.chunks_done;
+    progress.total = msg.chunks_total;
+  }
+  diagnostics_.update(msg.state == ftncfm_msgs::WorkerHeartbeat::IDLE
+                          ? ftncfm_msgs::PipelineStatus::IDLE
+                          : ftncfm_msgs::PipelineStatus::RUNNING,
+                      progress, "");
 }
 
 }  // namespace ftncfm_ros

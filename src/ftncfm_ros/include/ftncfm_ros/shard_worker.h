@@ -1,7 +1,8 @@
 // What every worker of a coordinator shares (stage 1's influence_worker, stage 3's
 // distill_worker): its parameters, its heartbeats on <coordinator>/heartbeats (idle or busy, from a
 // timer, so a long piece of work keeps its shard alive) and its blob cache fed by the
-// coordinator's <coordinator>/fetch_blob. The protocol: docs/influence.md, "Workers".
+// coordinator's <coordinator>/fetch_blob, and its diagnostics (the heartbeat's state and progress,
+// the last failed assignment). The protocol: docs/influence.md, "Workers".
 #pragma once
 
 #include <ftncfm_msgs/WorkerHeartbeat.h>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "ftncfm_core/blob_cache.h"
+#include "ftncfm_ros/status_diagnostics.h"
 
 namespace ftncfm_ros {
 
@@ -43,6 +45,8 @@ class ShardWorker {
   void busy(uint8_t state, const std::string& job_id, uint32_t shard_id, uint32_t total);
   void progress(uint32_t done);
   void idle();
+  // A failed assignment: logged, and the last error of the diagnostics.
+  void failed(const std::string& error);
 
   // The blob's path in the cache, fetched from the coordinator when missing.
   std::string fetch(const std::string& checksum, uint64_t bytes);
@@ -71,9 +75,7 @@ class ShardWorker {
       try {
         work(srv.response);
       } catch (const std::exception& err) {
-        ROS_ERROR_STREAM(ros::this_node::getName() << " " << params_.worker_id << ": "
-                                                   << describe(srv.response)
-                                                   << " failed: " << err.what());
+        failed(describe(srv.response) + " failed: " + err.what());
         pause(params_.poll_period);
       }
       idle();
@@ -86,6 +88,7 @@ class ShardWorker {
   ShardWorkerParams params_;
   ros::NodeHandle nh_;
   ftncfm::BlobCache cache_;
+  StatusDiagnostics diagnostics_;  // before the timer that updates it
   ros::Publisher heartbeat_pub_;
   ros::Timer heartbeat_timer_;
   std::mutex mutex_;  // guards the heartbeat fields
