@@ -10,7 +10,7 @@
   <arg name="action_topic" default="" doc="'' = ingest's default /action" />
   <arg name="instruction_topic" default="" doc="'' = ingest's default /instruction" />
   <arg name="joint_state_topics" default="[]" doc="[] = ingest's default [/joint_states]" />
-  <arg name="ratio" default="0.05" doc="|D_synth| / |D_real| in samples" />
+  <arg name="ratio" default="" doc="|D_synth| / |D_real| in samples; '' = the YAML's (pipeline.yaml 0.05, make demo's pipeline_demo.yaml)" />
   <arg name="workers" default="2" doc="K influence workers beside the coordinator" />
   <arg name="elite_fraction" default="0.05" doc="stage-1 elites: top fraction per task" />
   <arg name="beta" default="1.0" doc="stage-2 tanh sharpness" />
@@ -62,7 +62,7 @@
     <param name="image_topic" value="$(arg image_topic)" />
     <param name="action_topic" value="$(arg action_topic)" />
     <param name="instruction_topic" value="$(arg instruction_topic)" />
-    <param name="ratio" value="$(arg ratio)" />
+    <param if="$(eval ratio != '')" name="ratio" value="$(arg ratio)" />
     <param name="elite_fraction" value="$(arg elite_fraction)" />
     <param name="beta" value="$(arg beta)" />
     <param name="method" value="$(arg method)" />

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "ftncfm_bringup/pipeline_evaluation.h"
@@ -29,6 +30,20 @@ std::string text(double value) {
   std::ostringstream out;
   out.precision(17);
   out << value;
+  return out.str();
+}
+
+// A setting in the table: shortest form (0.2, not 0.20000000000000001).
+std::string shortText(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// Durations on the terminal: tenths of a second (text() is for the records' exact keys).
+std::string seconds(double value) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << value << " s";
   return out.str();
 }
 
@@ -128,7 +143,7 @@ void PipelineRunner::stage(const std::string& name, const StageKey& key,
       throw;
     }
     writeStageRecord(layout_.record(name), recordOutputs(key, outputs()));
-    announce(name, "done in " + text((ros::WallTime::now() - started).toSec()) + " s");
+    announce(name, "done in " + seconds((ros::WallTime::now() - started).toSec()));
     outcome_.stages_run.insert(name);
   }
   ++stage_index_;
@@ -239,7 +254,7 @@ PipelineOutcome PipelineRunner::run() {
     writeTrainingSummary(checkpoint, result);
     announce(name, std::to_string(result.steps) + " steps on " +
                        std::to_string(result.train_samples) + " samples in " +
-                       text(result.seconds) + " s (" + result.stop_reason + ")");
+                       seconds(result.seconds) + " (" + result.stop_reason + ")");
   };
   const auto trainingOutputs = [](const std::string& checkpoint) {
     return [checkpoint] { return std::vector<std::string>{checkpoint, summaryPath(checkpoint)}; };
@@ -396,7 +411,7 @@ PipelineOutcome PipelineRunner::run() {
                                 : "given checkpoint " + options_.full_checkpoint});
     }
     candidates.push_back({"coreset (" + options_.method + ")", layout_.coreset_policy,
-                          "the distilled coreset, ratio " + text(options_.ratio)});
+                          "the distilled coreset, ratio " + shortText(options_.ratio)});
     if (options_.random_subset) {
       candidates.push_back({"random subset", layout_.random_policy,
                             "random real samples, same ratio, same recipe"});
