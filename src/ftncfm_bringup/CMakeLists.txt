@@ -89,4 +89,9 @@ if(CATKIN_ENABLE_TESTING)
   set(recipe_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/recipe-node_defaults.xml)
   catkin_run_tests_target(recipe node_defaults recipe-node_defaults.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/check_recipe.py ${PROJECT_SOURCE_DIR}/../../docs/results/full_data.json ${PROJECT_SOURCE_DIR}/../ftncfm_models/config/train.yaml ${recipe_result}")
+
+  # Every tool of the workspace answers --help with its usage, exit 0, and writes nothing (issue 16).
+  set(tool_help_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tools-tool_help.xml)
+  catkin_run_tests_target(tools tool_help tools-tool_help.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/check_tool_help.py ${CATKIN_DEVEL_PREFIX}/lib ${PROJECT_SOURCE_DIR}/.. ${tool_help_result}")
 endif()

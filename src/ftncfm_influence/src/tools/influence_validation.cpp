@@ -1,11 +1,7 @@
 // influence_validation: checks LiSSA and Score_base against exact references on small models, and
 // the default LiSSA (J = 50) against conjugate gradient and across seeds on the default guide model
 // (the policy with ModelConfig defaults, trained for the guide budget on the demo set, through the
-// policy adapter). Writes docs/results/influence_validation.json. Usage (repository root):
-//   influence_validation [--out PATH] [--dataset data/demo.ftds] [--guide CKPT | --save-guide CKPT]
-//     [--full-data docs/results/full_data.json | --standard-steps N] [--task NAME]
-//     [--hessian-samples N] [--scored-samples N] [--threads N] [--seed S] [--no-repeats4]
-//     [--all-tasks]
+// policy adapter). Writes docs/results/influence_validation.json. Usage (repository root): kUsage.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -20,6 +16,7 @@
 #include <vector>
 
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/help_request.h"
 #include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_influence/influence_validation.h"
 #include "ftncfm_influence/policy_problem.h"
@@ -29,6 +26,13 @@ namespace fi = ftncfm::influence;
 using json = nlohmann::ordered_json;
 
 namespace {
+
+constexpr char kUsage[] = R"(usage: influence_validation [--out docs/results/influence_validation.json]
+    [--dataset data/demo.ftds] [--guide CKPT | --save-guide CKPT]
+    [--full-data docs/results/full_data.json | --standard-steps N] [--task NAME]
+    [--hessian-samples N] [--scored-samples N] [--threads 2] [--seed 0] [--no-repeats4]
+    [--all-tasks] [--help (this text; nothing is done)]
+)";
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -128,6 +132,7 @@ json agreementJson(const fi::LissaAgreement& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (ftncfm::printUsageIfHelpRequested(argc, argv, kUsage)) return 0;
   try {
     const auto started = std::chrono::steady_clock::now();
     const Options o = parse(argc, argv);
@@ -361,7 +366,7 @@ int main(int argc, char** argv) {
     say("j50_cosine_cg " + std::to_string(checks.defaults.j50_cosine_cg) + ", seed_spearman " +
         std::to_string(checks.defaults.seed_spearman) + "; wrote " + o.out);
   } catch (const std::exception& e) {
-    std::cerr << "influence_validation: " << e.what() << "\n";
+    std::cerr << "influence_validation: " << e.what() << "\n(--help lists the options)\n";
     return 1;
   }
   return 0;

@@ -11,10 +11,11 @@
 
 namespace {
 
-void usage() {
-  std::cerr << "usage: ftncfm_ingest -o CACHE [--NAME VALUE]... BAG...\nparameters:";
-  for (const auto& name : ftncfm::ingest::IngestParams::names()) std::cerr << " " << name;
-  std::cerr << "\n";
+// On stdout when asked for (--help), on stderr after a wrong command line.
+void usage(std::ostream& out = std::cerr) {
+  out << "usage: ftncfm_ingest -o CACHE [--NAME VALUE]... BAG...\nparameters:";
+  for (const auto& name : ftncfm::ingest::IngestParams::names()) out << " " << name;
+  out << "\n";
 }
 
 }  // namespace
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg == "-h" || arg == "--help") {
-        usage();
+        usage(std::cout);
         return 0;
       }
       if ((arg == "-o" || arg == "--output") && i + 1 < argc) {

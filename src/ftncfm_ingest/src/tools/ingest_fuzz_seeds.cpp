@@ -5,10 +5,13 @@
 #include <iostream>
 
 #include "decode_fuzz.h"
+#include "ftncfm_core/help_request.h"
 
 int main(int argc, char** argv) {
+  const char* usage = "usage: ingest_fuzz_seeds DIR (writes DIR/seed_NN)\n";
+  if (ftncfm::printUsageIfHelpRequested(argc, argv, usage)) return 0;
   if (argc != 2) {
-    std::cerr << "usage: ingest_fuzz_seeds DIR\n";
+    std::cerr << usage;
     return 2;
   }
   const auto seeds = ftncfm::ingest::fuzzSeedInputs();

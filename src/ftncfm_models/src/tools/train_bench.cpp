@@ -1,6 +1,6 @@
 // Training throughput of the default policy model: samples per second of full AdamW steps
 // (batch encoding, forward, backward, update) on 64x64 toy data, median over several windows.
-// Usage: train_bench [--threads N] [--runs N] [--steps N] [--batch N] [--out FILE]
+// Usage: kUsage below.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -12,11 +12,16 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/help_request.h"
 #include "ftncfm_core/load_average.h"
 #include "ftncfm_core/toy_dataset.h"
 #include "ftncfm_models/training.h"
 
 namespace {
+
+constexpr char kUsage[] =
+    "usage: train_bench [--threads 2] [--runs 5] [--steps 10] [--batch 256]\n"
+    "                   [--out docs/results/train_bench.json]\n";
 
 std::string environment(const char* name) {
   const char* value = std::getenv(name);
@@ -28,6 +33,7 @@ std::string environment(const char* name) {
 int main(int argc, char** argv) {
   int threads = 2, runs = 5, steps = 10, batch = 256;
   std::string out = "docs/results/train_bench.json";
+  if (ftncfm::printUsageIfHelpRequested(argc, argv, kUsage)) return 0;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
@@ -50,7 +56,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--runs, --steps, --batch and --threads must be positive");
     }
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "train_bench: %s\n", error.what());
+    std::fprintf(stderr, "train_bench: %s\n%s", error.what(), kUsage);
     return 2;
   }
 

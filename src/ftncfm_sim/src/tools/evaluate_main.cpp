@@ -1,17 +1,4 @@
-// ftncfm_evaluate: closed-loop evaluation of a policy on the simulated benchmark.
-//   ftncfm_evaluate --policy expert --policy random [--episodes 100] [--tasks a,b]
-//     [--results-jsonl FILE (resume)] [--report-json FILE] [--summary-json
-//     docs/results/sim_experts.json]
-//     [--width 128 --height 128 --backend auto|egl|osmesa|none] [--verbose]
-//     [--trace-csv FILE (per-step gripper, key object, policy and expert actions)]
-//     [--max-steps N (every episode ends after at most N steps; default: the task's cap)]
-// Policies: expert | random | checkpoint:PATH (a trained PolicyModel, TorchPolicy) |
-//   mean_action_trajectory:CACHE (replays the per-task mean action at each step over the training
-//   split of a data set cache; observation ignored).
-// Controls: --control shuffled_instruction|blank_image wraps every policy (control_policies.h);
-//   --control-seed N (default 0) is mixed into the per-episode draw of the other instruction.
-// --name LABEL names the (single) policy in the JSONL and summaries (default: the spec, plus
-//   "+CONTROL"); --threads N sets torch's threads for checkpoint policies (default 1).
+// ftncfm_evaluate: closed-loop evaluation of a policy on the simulated benchmark (options: kUsage).
 // Checkpoint policies get the camera frames as rendered: the model resizes them to its input with
 //   the resize ingest made the training images with (ftncfm_core image_resize.h).
 #include <fstream>
@@ -23,6 +10,7 @@
 
 #include "ftncfm_core/checksum.h"
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/help_request.h"
 #include "ftncfm_models/torch_policy.h"
 #include "ftncfm_sim/control_policies.h"
 #include "ftncfm_sim/evaluation.h"
@@ -34,6 +22,22 @@ using namespace ftncfm::sim;
 using namespace ftncfm::models;
 
 namespace {
+
+constexpr char kUsage[] = R"(usage: ftncfm_evaluate --policy expert --policy random [--episodes 100]
+    [--tasks a,b] [--results-jsonl FILE (resume)] [--report-json FILE] [--summary-json
+    docs/results/sim_experts.json]
+    [--width 128 --height 128 --backend auto|egl|osmesa|none] [--verbose]
+    [--trace-csv FILE (per-step gripper, key object, policy and expert actions)]
+    [--max-steps N (every episode ends after at most N steps; default: the task's cap)]
+Policies: expert | random | checkpoint:PATH (a trained PolicyModel, TorchPolicy) |
+  mean_action_trajectory:CACHE (replays the per-task mean action at each step over the training
+  split of a data set cache; observation ignored).
+Controls: --control shuffled_instruction|blank_image wraps every policy (control_policies.h);
+  --control-seed N (default 0) is mixed into the per-episode draw of the other instruction.
+--name LABEL names the (single) policy in the JSONL and summaries (default: the spec, plus
+  "+CONTROL"); --threads N sets torch's threads for checkpoint policies (default 1).
+--help: this text; nothing is done.
+)";
 
 bool startsWith(const std::string& text, const std::string& prefix) {
   return text.compare(0, prefix.size(), prefix) == 0;
@@ -143,6 +147,7 @@ void writeSummary(const std::string& path, const std::vector<EvaluationReport>& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (printUsageIfHelpRequested(argc, argv, kUsage)) return 0;
   try {
     std::vector<std::string> policies;
     EvaluationOptions options;
@@ -191,7 +196,7 @@ int main(int argc, char** argv) {
         options.max_steps = std::stoi(value());
       else
         throw std::invalid_argument("unknown option '" + a +
-                                    "' (see the header of evaluate_main.cpp)");
+                                    "' (see --help)");
     }
     if (policies.empty()) throw std::invalid_argument("give at least one --policy");
     if (!name.empty() && policies.size() != 1)

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "ftncfm_core/help_request.h"
 #include "ftncfm_sim/demo_datasets.h"
 
 namespace {
@@ -22,10 +23,13 @@ std::vector<std::string> splitCommas(const std::string& text) {
   return parts;
 }
 
+constexpr char kUsage[] =
+    "usage: ftncfm_record --dir DIR [--set demo|benchmark] [--tasks a,b] [--episodes N]"
+    " [--seed S] [--width W] [--height H] [--compression none|lz4|bz2]"
+    " [--image-format raw|jpeg|png] [--action-noise M_PER_S]\n";
+
 int usage() {
-  std::cerr << "usage: ftncfm_record --dir DIR [--set demo|benchmark] [--tasks a,b] [--episodes N]"
-               " [--seed S] [--width W] [--height H] [--compression none|lz4|bz2]"
-               " [--image-format raw|jpeg|png] [--action-noise M_PER_S]\n";
+  std::cerr << kUsage;
   return 2;
 }
 
@@ -36,6 +40,7 @@ int main(int argc, char** argv) {
   std::string dir, set;
   DemoDatasetSpec spec;
   spec.name = "custom";
+  if (ftncfm::printUsageIfHelpRequested(argc, argv, kUsage)) return 0;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];

@@ -2,13 +2,14 @@
 //   <dir>/benchmark_tasks.png  first camera frame of every task (seed 0), with its task name
 //   <dir>/benchmark_tasks_64.png  the same frames at 64x64 (what a small policy sees), upscaled
 //   <dir>/expert_strip.png     frames of one expert episode
-// Usage: sim_montage [--dir docs/images] [--strip-task pick_ball_into_bowl] [--seed 0]
+// Usage: kUsage below.
 #include <iostream>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ftncfm_core/help_request.h"
 #include "ftncfm_sim/evaluation.h"
 #include "ftncfm_sim/expert_policy.h"
 #include "ftncfm_sim/task_registry.h"
@@ -17,6 +18,9 @@ using namespace ftncfm;
 using namespace ftncfm::sim;
 
 namespace {
+
+constexpr char kUsage[] =
+    "usage: sim_montage [--dir docs/images] [--strip-task pick_ball_into_bowl] [--seed 0]\n";
 
 cv::Mat toBgr(const Image& image) {
   cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
@@ -52,14 +56,19 @@ cv::Mat grid(const std::vector<cv::Mat>& tiles, int columns) {
 int main(int argc, char** argv) {
   std::string dir = "docs/images", strip_task = "pick_ball_into_bowl";
   uint64_t seed = 0;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  if (ftncfm::printUsageIfHelpRequested(argc, argv, kUsage)) return 0;
+  for (int i = 1; i < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--dir")
+    if (i + 1 < argc && a == "--dir") {
       dir = argv[i + 1];
-    else if (a == "--strip-task")
+    } else if (i + 1 < argc && a == "--strip-task") {
       strip_task = argv[i + 1];
-    else if (a == "--seed")
+    } else if (i + 1 < argc && a == "--seed") {
       seed = std::stoull(argv[i + 1]);
+    } else {  // a mistyped option must not overwrite the pictures with the defaults
+      std::cerr << "sim_montage: unknown option or missing value: " << a << "\n" << kUsage;
+      return 2;
+    }
   }
   try {
     std::vector<cv::Mat> tiles, tiles64;
