@@ -145,16 +145,21 @@ struct ContrastJob::Impl {
                                ", " + p.dataset_path + " is " + engine.datasetId());
     }
     const Dataset& data = engine.dataset();
-    for (size_t r = 0; r < records.records.size(); ++r) {
-      const auto& row = records.records[r];
-      if (row.sample_index >= data.samples.size() ||
-          !(data.samples[row.sample_index].id == row.id)) {
-        throw std::runtime_error("stage-1 record " + row.id.str() +
-                                 " does not match the data set's sample " +
-                                 std::to_string(row.sample_index));
-      }
-    }
     for (size_t i = 0; i < data.samples.size(); ++i) by_id[data.samples[i].id.str()] = i;
+    // A record's sample is its id; the index is a shortcut the file carries and the message
+    // (InfluenceRecord) does not, so an index that does not name the record's sample is resolved
+    // by the id.
+    for (auto& row : records.records) {
+      if (row.sample_index < data.samples.size() && data.samples[row.sample_index].id == row.id) {
+        continue;
+      }
+      const auto it = by_id.find(row.id.str());
+      if (it == by_id.end()) {
+        throw std::runtime_error("stage-1 record " + row.id.str() + " names no sample of " +
+                                 p.dataset_path);
+      }
+      row.sample_index = static_cast<uint32_t>(it->second);
+    }
   }
 
   const Dataset& data() const { return engine.dataset(); }

@@ -15,6 +15,7 @@
 #include "contrast_fixture.h"
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_influence/influence_results.h"
+#include "ftncfm_influence/record_conversions.h"
 #include "ftncfm_ros/test_support/action_test_client.h"
 
 namespace ftncfm::contrast {
@@ -102,6 +103,38 @@ TEST(ContrastNode, RefinesTheElitesLatchesTheRecordsAndShowsTheImages) {
   EXPECT_EQ(original.get()->width, counterexample.get()->width);
   EXPECT_EQ(original.get()->encoding, "rgb8");
   EXPECT_NE(original.get()->data, counterexample.get()->data);
+}
+
+// Stage-1 records from the topic alone (InfluenceRecord carries no sample index): the same refined
+// records as from the file.
+TEST(ContrastNode, TakesTheStageOneRecordsFromTheTopicAlone) {
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<ftncfm_msgs::InfluenceRecordArray>("/test_influence_records", 1, true);
+  const auto stage_one = influence::readInfluenceResults(g_fixture.influence_path);
+  ftncfm_msgs::InfluenceRecordArray array;
+  array.header.stamp = ros::Time::now();
+  array.dataset_id = stage_one.dataset_id;
+  array.model_id = stage_one.model_id;
+  for (const auto& row : stage_one.records) array.records.push_back(influence::toRos(row));
+  pub.publish(array);
+
+  Client client("/contrast_node/refine_weights");
+  ASSERT_TRUE(client.connect(60.0));
+  ftncfm_msgs::RefineWeightsGoal from_topic = goal(g_dir + "/from_topic.json");
+  from_topic.influence_path.clear();
+  ASSERT_EQ(client.run(from_topic, 240.0), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client.result()->error;
+  ASSERT_EQ(client.run(goal(g_dir + "/from_file.json"), 240.0),
+            actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client.result()->error;
+  const auto a = influence::readInfluenceResults(g_dir + "/from_topic.json");
+  const auto b = influence::readInfluenceResults(g_dir + "/from_file.json");
+  ASSERT_EQ(a.records.size(), b.records.size());
+  for (size_t r = 0; r < a.records.size(); ++r) {
+    EXPECT_EQ(a.records[r].sample_index, b.records[r].sample_index);
+    EXPECT_EQ(a.records[r].refined_weight, b.records[r].refined_weight);
+    EXPECT_EQ(a.records[r].counterexample_template, b.records[r].counterexample_template);
+  }
 }
 
 TEST(ContrastNode, CancelMidRunWritesNothing) {
