@@ -53,8 +53,10 @@ install(TARGETS ftncfm_embedding ftncfm_embedding_ros
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS embedding_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/embedding_demo_scene.py
+catkin_install_python(PROGRAMS scripts/embedding_demo_scene.py scripts/machines_args.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# machines.launch's env-loader default: $(dirname)/../scripts/env_loader.sh
+install(PROGRAMS scripts/env_loader.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
 
 # Launches that wire nodes of several packages (single-node launches live with their nodes).
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -63,6 +65,16 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   # Every launch file parses and names only existing packages and nodes.
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
+
+  # Several machines (docs/machines.md): config/machines.yaml equals machines.launch's defaults;
+  # machines.launch across network namespaces A and B, B's nodes started over SSH (root and sshd,
+  # else SKIPPED; catkin test target run_tests_ftncfm_bringup_netns).
+  set(machines_yaml_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/machines-machines_yaml.xml)
+  catkin_run_tests_target(machines machines_yaml machines-machines_yaml.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/check_machines_yaml.py ${machines_yaml_result}")
+  set(machines_netns_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/netns-machines_netns.xml)
+  catkin_run_tests_target(netns machines_netns netns-machines_netns.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/run_netns_test.py --script ${PROJECT_SOURCE_DIR}/test/machines_netns.sh --tag ftmach --name ${PROJECT_NAME}.machines_netns.nodes_on_other_host_over_ssh --needs /usr/sbin/sshd ${machines_netns_result} ${CATKIN_DEVEL_PREFIX} 120")
 
   # The pipeline: stage records and plan (gtest); the whole pipeline over ROS on a tiny recorded
   # set, with distill_node killed mid-run and the rerun resuming (rostest, test/pipeline.test).

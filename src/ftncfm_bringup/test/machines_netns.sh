@@ -104,7 +104,8 @@ IN_A=(ip netns exec "$NS_A" env HOME="$HOME_A" ROS_MASTER_URI=$MASTER ROS_IP=$IP
   worker_env_loader:="$ROOT/src/ftncfm_bringup/scripts/env_loader.sh --setup=$DEVEL/setup.bash" \
   influence_overrides:="$ROOT/src/ftncfm_influence/test/influence_coordinator_test.yaml" \
   > "$WORK/roslaunch.log" 2>&1 &
-PIDS+=($!)
+LAUNCH=$!
+PIDS+=($LAUNCH)
 
 B_NODES=(/influence_worker_1 /influence_worker_2 /distill_node /distill_worker_1)
 for _ in $(seq 300); do
@@ -112,6 +113,7 @@ for _ in $(seq 300); do
   ready=1
   for n in /influence_coordinator "${B_NODES[@]}"; do grep -qx "$n" <<< "$nodes" || ready=0; done
   [[ $ready = 1 ]] && break
+  kill -0 "$LAUNCH" 2>/dev/null || fail "roslaunch ended before all nodes registered"
   sleep 0.2
 done
 [[ $ready = 1 ]] || fail "not all nodes registered; rosnode list: $(tr '\n' ' ' <<< "$nodes")"
