@@ -74,7 +74,7 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/check_machines_yaml.py ${machines_yaml_result}")
   set(machines_netns_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/netns-machines_netns.xml)
   catkin_run_tests_target(netns machines_netns netns-machines_netns.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/run_netns_test.py --script ${PROJECT_SOURCE_DIR}/test/machines_netns.sh --tag ftmach --name ${PROJECT_NAME}.machines_netns.nodes_on_other_host_over_ssh --needs /usr/sbin/sshd ${machines_netns_result} ${CATKIN_DEVEL_PREFIX} 120")
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/run_netns_test.py --script ${PROJECT_SOURCE_DIR}/test/machines_netns.sh --tag ftmach --name ${PROJECT_NAME}.machines_netns.nodes_on_other_host_over_ssh --needs /usr/sbin/sshd ${machines_netns_result} ${CATKIN_DEVEL_PREFIX} 120")
 
   # The pipeline: stage records and plan (gtest); the whole pipeline over ROS on a tiny recorded
   # set, with distill_node killed mid-run and the rerun resuming (rostest, test/pipeline.test).

@@ -95,9 +95,10 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(${ros_test} ${catkin_EXPORTED_TARGETS} influence_coordinator influence_worker)
   endforeach()
 
-  # Two hosts as network namespaces (needs root; reports SKIPPED with the reason otherwise).
+  # Two hosts as network namespaces (needs root; reports SKIPPED with the reason otherwise), run by
+  # the workspace's one namespace-test runner (scripts/run_netns_test.py).
   set(two_hosts_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/netns-two_hosts_netns.xml)
   catkin_run_tests_target(netns two_hosts_netns netns-two_hosts_netns.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/run_two_hosts_netns.py ${two_hosts_result} ${CATKIN_DEVEL_PREFIX}"
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/run_netns_test.py --script ${PROJECT_SOURCE_DIR}/test/two_hosts_netns.sh --tag ftncfm --name ${PROJECT_NAME}.two_hosts_netns.worker_in_other_namespace_fetches_over_ros ${two_hosts_result} ${CATKIN_DEVEL_PREFIX}"
     DEPENDENCIES influence_coordinator influence_worker make_influence_fixture)
 endif()
