@@ -15,27 +15,18 @@ import math
 import statistics
 import sys
 
-
-def family(task):
-    for name in ("reach", "push"):
-        if task.startswith(name):
-            return name
-    return "pick_place"
+from contrast_stats import family, pearson
 
 
 def summarize(rows):
     xs = [r["score_i"] for r in rows]
     ys = [r["score_contrast"] for r in rows]
-    mx, my = statistics.mean(xs), statistics.mean(ys)
-    sxx = sum((a - mx) ** 2 for a in xs)
-    syy = sum((b - my) ** 2 for b in ys)
-    sxy = sum((a - mx) * (b - my) for a, b in zip(xs, ys))
     return {
         "elites": len(rows),
         "fraction_original_more_helpful": sum(a > b for a, b in zip(xs, ys)) / len(rows),
         "median_relative_difference": statistics.median(
             abs(a - b) / abs(a) if a != 0 else math.inf for a, b in zip(xs, ys)),
-        "pearson_score_i_score_c": sxy / math.sqrt(sxx * syy) if sxx > 0 and syy > 0 else None,
+        "pearson_score_i_score_c": pearson(xs, ys),
     }
 
 

@@ -9,24 +9,9 @@ agrees. Correlation near 0 and sign agreement near 0.5 mean delta is the noise o
 """
 import collections
 import json
-import math
 import sys
 
-
-def family(task):
-    for name in ("reach", "push"):
-        if task.startswith(name):
-            return name
-    return "pick_place"
-
-
-def pearson(x, y):
-    n = len(x)
-    mx, my = sum(x) / n, sum(y) / n
-    sxx = sum((a - mx) ** 2 for a in x)
-    syy = sum((b - my) ** 2 for b in y)
-    sxy = sum((a - mx) * (b - my) for a, b in zip(x, y))
-    return sxy / math.sqrt(sxx * syy) if sxx > 0 and syy > 0 else float("nan")
+from contrast_stats import family, pearson
 
 
 def ranks(v):
@@ -68,8 +53,10 @@ def main():
     print("| --- | --- | --- | --- | --- | --- |")
     for fam, templates in out.items():
         for template, s in templates.items():
-            print("| %s | %s | %d | %.3f | %.3f | %.3f |" % (fam, template, s["elites"], s["pearson_delta"],
-                                                          s["spearman_delta"], s["sign_agreement"]))
+            nan = float("nan")
+            print("| %s | %s | %d | %.3f | %.3f | %.3f |" % (
+                fam, template, s["elites"], s["pearson_delta"] if s["pearson_delta"] is not None else nan,
+                s["spearman_delta"] if s["spearman_delta"] is not None else nan, s["sign_agreement"]))
     return 0
 
 
