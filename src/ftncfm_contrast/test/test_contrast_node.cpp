@@ -203,5 +203,7 @@ int main(int argc, char** argv) {
   ftncfm::contrast::g_dir = argv[1];
   std::filesystem::remove_all(ftncfm::contrast::g_dir);
   ftncfm::contrast::g_fixture = ftncfm::contrast::test::writeContrastFixture(ftncfm::contrast::g_dir);
-  return ftncfm::test::runNodeTests(argc, argv, "test_contrast_node");
+  const int failed = ftncfm::test::runNodeTests(argc, argv, "test_contrast_node");
+  std::filesystem::remove_all(ftncfm::contrast::g_dir);  // the node has what it needs in memory
+  return failed;
 }
