@@ -4,6 +4,8 @@
 //   render_frames_per_second / physics_steps_per_second: the two parts of those frames alone
 //     (render = observe(): scene update, mjr_render, readback; physics = step()), so a missed
 //     goal names its part.
+//   *_per_cpu_second: the same per second of this process's CPU time (every thread), which other
+//     jobs on a shared machine disturb far less than wall time.
 //   episodes_per_second: the recorder's episodes: expert rollout (simulate + render every step) and
 //     writing the bag (raw images, no compression), cycling over the tasks.
 //   expert_episodes_per_second: the same rollouts without writing a bag.
@@ -11,6 +13,7 @@
 // Usage: kUsage below.
 #include <unistd.h>
 #include <algorithm>
+#include <ctime>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -45,6 +48,12 @@ double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -65,6 +74,7 @@ std::vector<int> parseSizes(const std::string& text) {
 // The figures of one render size, one entry per run.
 struct SizeRuns {
   std::vector<double> fps, render_fps, physics_sps, eps, expert_eps;
+  std::vector<double> fps_cpu, render_fps_cpu, physics_sps_cpu;
 };
 
 void benchOnce(SimEnv& env, const DemoRecorder& recorder, int run, int frames,
@@ -72,20 +82,27 @@ void benchOnce(SimEnv& env, const DemoRecorder& recorder, int run, int frames,
   ftncfm::CancelToken never;
   RandomPolicy policy(run);
   env.rebuild(makeScene("pick_ball_into_bowl", 0), false);
-  double render_s = 0, physics_s = 0;
+  double render_s = 0, physics_s = 0, render_cpu = 0, physics_cpu = 0;
   for (int f = 0; f < frames; ++f) {
     auto t = std::chrono::steady_clock::now();
+    double c = processCpuSeconds();
     const auto obs = env.observe();
     render_s += seconds(t);
+    render_cpu += processCpuSeconds() - c;
     const auto action = policy.act(obs);
     t = std::chrono::steady_clock::now();
+    c = processCpuSeconds();
     env.step(action);
     physics_s += seconds(t);
+    physics_cpu += processCpuSeconds() - c;
     if (f % 60 == 59) env.reset();
   }
   out.fps.push_back(frames / (render_s + physics_s));
   out.render_fps.push_back(frames / render_s);
   out.physics_sps.push_back(frames / physics_s);
+  out.fps_cpu.push_back(frames / (render_cpu + physics_cpu));
+  out.render_fps_cpu.push_back(frames / render_cpu);
+  out.physics_sps_cpu.push_back(frames / physics_cpu);
   const std::vector<std::string> tasks = taskNames();
   auto t0 = std::chrono::steady_clock::now();
   for (const std::string& task : tasks) {
@@ -157,7 +174,8 @@ int main(int argc, char** argv) {
         const SizeRuns& x = results[s];
         std::cerr << "run " << r << " " << sizes[s] << "x" << sizes[s] << ": " << x.fps.back()
                   << " frames/s (render " << x.render_fps.back() << ", physics "
-                  << x.physics_sps.back() << "), " << x.eps.back() << " recorded episodes/s, "
+                  << x.physics_sps.back() << "; " << x.fps_cpu.back() << " per CPU second), "
+                  << x.eps.back() << " recorded episodes/s, "
                   << x.expert_eps.back() << " expert episodes/s\n";
       }
     }
@@ -171,11 +189,15 @@ int main(int argc, char** argv) {
                       {"physics_steps_per_second", median(x.physics_sps)},
                       {"episodes_per_second", median(x.eps)},
                       {"expert_episodes_per_second", median(x.expert_eps)},
+                      {"frames_per_cpu_second", median(x.fps_cpu)},
+                      {"render_frames_per_cpu_second", median(x.render_fps_cpu)},
+                      {"physics_steps_per_cpu_second", median(x.physics_sps_cpu)},
                       {"frames_per_second_runs", x.fps},
                       {"render_frames_per_second_runs", x.render_fps},
                       {"physics_steps_per_second_runs", x.physics_sps},
                       {"episodes_per_second_runs", x.eps},
-                      {"expert_episodes_per_second_runs", x.expert_eps}});
+                      {"expert_episodes_per_second_runs", x.expert_eps},
+                      {"frames_per_cpu_second_runs", x.fps_cpu}});
       if (sizes[s] == kGoalSize) goal_fps = median(x.fps);
     }
     // The machine is shared: record how busy it was, so a figure can be judged.
