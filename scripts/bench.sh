@@ -22,7 +22,7 @@ for bench in $BENCHES; do
       /usr/bin/python3 "$root/scripts/merge_train_bench.py" ;;
     ingest)
       log "ingest_bench -> $results/ingest_bench.json"
-      "$bin/ftncfm_ingest/ingest_bench" --sizes 0.25,1,2 --dir "${BENCH_DIR:-/tmp/ftncfm_bench}" \
+      "$bin/ftncfm_ingest/ingest_bench" --sizes 0.25,1,2,4 --dir "${BENCH_DIR:-/tmp/ftncfm_bench}" \
         --out "$results/ingest_bench.json"
       /usr/bin/python3 "$root/scripts/merge_train_bench.py" ;;
     influence)
