@@ -28,11 +28,7 @@ from junit import write_result  # noqa: E402
 TIMEOUT_S = 60
 # Tools known not to comply yet, each with why: reported, not failed; passing again fails, so the
 # entry is removed once the tool is fixed.
-PENDING = {
-    "ftncfm_counterexample_figure":
-        "exits 2 on --help; its package was off limits to the change that added this check, "
-        "the fix is ftncfm::printUsageIfHelpRequested before its parse",
-}
+PENDING = {}
 
 
 def node_names(src_dir):

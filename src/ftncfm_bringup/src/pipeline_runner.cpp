@@ -298,9 +298,10 @@ PipelineOutcome PipelineRunner::run() {
           ftncfm_msgs::RefineWeightsGoal goal;
           goal.dataset_path = layout_.dataset;
           goal.model_path = layout_.guide;
-          // Always the file: contrast_node's topic path keeps the message's sample_index (0, the
-          // message has none) and refuses every record but sample 0's (ContrastJob's check).
-          goal.influence_path = layout_.influence;
+          // Stage 1's records from the coordinator's latched topic when stage 1 ran in this run
+          // (distill.launch remaps contrast_node's ~influence_records to it); the file otherwise.
+          const bool records_from_topic = outcome_.stages_run.count("influence") > 0;
+          goal.influence_path = records_from_topic ? "" : layout_.influence;
           goal.override_beta = true;
           goal.beta = options_.beta;
           goal.override_seed = true;

@@ -19,6 +19,7 @@
 #include "ftncfm_contrast/instruction_parser.h"
 #include "ftncfm_contrast/parse_json.h"
 #include "ftncfm_contrast/scene_resolution.h"
+#include "ftncfm_core/help_request.h"
 #include "ftncfm_sim/expert_policy.h"
 #include "ftncfm_sim/task_registry.h"
 
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
                                     "pick_ball_into_bowl"};
   uint64_t seed = 0;
   int step = 6, size = 128;
+  if (printUsageIfHelpRequested(argc, argv, kUsage)) return 0;
   try {
     for (int i = 1; i < argc; i += 2) {
       const std::string a = argv[i];
