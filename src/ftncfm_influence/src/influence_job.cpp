@@ -194,6 +194,8 @@ InfluenceResults InfluenceScoringJob::results(double seconds) const {
   r.chunk_size = params_.chunk_size;
   r.chunks_per_shard = params_.chunks_per_shard;
   r.elite_fraction = params_.elite_fraction;
+  r.scoring_method = scoringMethodName(params_.scoring_method);
+  r.batch_tasks = params_.batch_tasks;
   r.lissa = params_.lissa;
   r.seconds = seconds;
 

@@ -122,6 +122,8 @@ void writeInfluenceResults(const InfluenceResults& r, const std::string& path) {
                     {"dataset_path", r.dataset_path},
                     {"model_path", r.model_path},
                     {"chunk_size", r.chunk_size},
+                    {"scoring_method", r.scoring_method},
+                    {"batch_tasks", r.batch_tasks},
                     {"chunks_per_shard", r.chunks_per_shard},
                     {"elite_fraction", r.elite_fraction},
                     {"lissa", toJson(r.lissa)},
@@ -165,6 +167,9 @@ InfluenceResults readInfluenceResults(const std::string& path) {
     r.chunk_size = doc.at("chunk_size");
     r.chunks_per_shard = doc.at("chunks_per_shard");
     r.elite_fraction = doc.at("elite_fraction");
+    // Absent from files written before these were recorded: they were exact and task by task.
+    r.scoring_method = doc.value("scoring_method", std::string("exact"));
+    r.batch_tasks = doc.value("batch_tasks", false);
     r.lissa = lissaFromJson(doc.at("lissa"));
     r.seconds = doc.at("seconds");
     for (const auto& t : doc.at("tasks")) {

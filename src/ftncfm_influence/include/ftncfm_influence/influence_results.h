@@ -68,6 +68,8 @@ struct InfluenceResults {
   uint32_t chunk_size = 0;
   uint32_t chunks_per_shard = 0;
   double elite_fraction = 0.0;
+  std::string scoring_method = "exact";  // how Score_base was computed (scoring_options.h)
+  bool batch_tasks = false;              // every task's s_val solved at once (shared seed)
   LissaParams lissa;
   double seconds = 0.0;
   ContrastSummary contrast;
