@@ -20,7 +20,11 @@ CATKIN_ARGS = --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(CURDIR)/$(DEVEL_DIR) 
 setup:
 	@bash scripts/setup.sh
 
+# The devel space's Python folder exists before the first configure: catkin writes the test
+# environment (build/catkin_generated/setup_cached.sh) with only the folders that exist then, and
+# a clean clone's Python rostests would not find the generated messages.
 build: setup
+	@mkdir -p $(DEVEL_DIR)/lib/python3/dist-packages
 	@bash scripts/with-ros.sh catkin_make $(CATKIN_ARGS)
 
 demo: build
