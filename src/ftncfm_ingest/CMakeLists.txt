@@ -82,6 +82,7 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${test_name} ftncfm_ingest ${OpenCV_LIBS} gtest_main)
   endforeach()
   target_include_directories(test_serialized_bounds PRIVATE src)  # an internal header
+  target_include_directories(test_numeric_field_reader PRIVATE src)  # serializedBytes
   # The bounded fuzz run: seeded mutations and the libFuzzer corpus of `make fuzz`.
   target_include_directories(test_decode_fuzz PRIVATE src)
   target_compile_definitions(test_decode_fuzz PRIVATE

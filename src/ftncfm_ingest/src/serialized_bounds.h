@@ -10,8 +10,19 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ftncfm::ingest {
+
+// The bytes a message is recorded as (what deserializeChecked reads back); for tests and the
+// synthetic bags that damage them on purpose.
+template <typename M>
+std::vector<uint8_t> serializedBytes(const M& msg) {
+  std::vector<uint8_t> bytes(ros::serialization::serializationLength(msg));
+  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  ros::serialization::serialize(out, msg);
+  return bytes;
+}
 
 // True for the types checkSerializedBounds knows (sensor_msgs/Image, CompressedImage, JointState,
 // Joy, std_msgs/String, Float32MultiArray, Float64MultiArray, tf2_msgs/TFMessage).

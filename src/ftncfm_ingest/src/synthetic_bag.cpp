@@ -1,6 +1,7 @@
 #include "ftncfm_ingest/synthetic_bag.h"
 
 #include "ftncfm_core/bag_layout.h"
+#include "serialized_bounds.h"
 
 #include <geometry_msgs/TwistStamped.h>
 #include <rosbag/bag.h>
@@ -152,19 +153,11 @@ void writeBytes(rosbag::Bag& bag, const std::string& topic, const ros::Time& t,
   bag.write(topic, t, raw);
 }
 
-template <typename M>
-std::vector<uint8_t> serialized(const M& msg) {
-  std::vector<uint8_t> bytes(ros::serialization::serializationLength(msg));
-  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
-  ros::serialization::serialize(out, msg);
-  return bytes;
-}
-
 // The message's bytes as recorded, except the name array's count (right after the header), which
 // claims 2^30 entries: what a damaged recording looks like to a decoder.
 void writeWithCorruptNameCount(rosbag::Bag& bag, const std::string& topic, const ros::Time& t,
                                const sensor_msgs::JointState& js) {
-  std::vector<uint8_t> bytes = serialized(js);
+  std::vector<uint8_t> bytes = serializedBytes(js);
   const size_t count_at = 4 + 8 + 4 + js.header.frame_id.size();  // seq, stamp, frame_id
   const uint32_t huge = 1u << 30;
   std::memcpy(bytes.data() + count_at, &huge, 4);
@@ -221,7 +214,7 @@ std::vector<uint8_t> serializeControllerState(const ControllerState& state) {
   std_msgs::Header header;
   header.stamp = ros::Time(state.stamp_s);
   header.frame_id = "base_link";
-  std::vector<uint8_t> out = serialized(header);
+  std::vector<uint8_t> out = serializedBytes(header);
   append<uint32_t>(out, static_cast<uint32_t>(state.joint_names.size()));
   for (const auto& name : state.joint_names) {
     append<uint32_t>(out, static_cast<uint32_t>(name.size()));

@@ -14,18 +14,11 @@
 #include <stdexcept>
 
 #include "ftncfm_ingest/numeric_field_reader.h"
+#include "serialized_bounds.h"
 #include "ftncfm_ingest/synthetic_bag.h"
 
 namespace ftncfm::ingest {
 namespace {
-
-template <typename M>
-std::vector<uint8_t> bytesOf(const M& msg) {
-  std::vector<uint8_t> bytes(ros::serialization::serializationLength(msg));
-  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
-  ros::serialization::serialize(out, msg);
-  return bytes;
-}
 
 template <typename M>
 NumericFieldReader readerOf(const std::vector<std::string>& paths) {
@@ -64,7 +57,7 @@ TEST(NumericFieldReader, PoseStampedByPathsInTheGivenOrderWithTheHeaderStamp) {
   pose.pose.orientation.w = 0.5;
   pose.pose.orientation.z = -0.5;
   const auto reader = readerOf<geometry_msgs::PoseStamped>({"pose.orientation", "pose.position.x"});
-  const auto bytes = bytesOf(pose);
+  const auto bytes = serializedBytes(pose);
   const PickedValues v = reader.read(bytes.data(), bytes.size());
   EXPECT_EQ(names(v), (std::vector<std::string>{"pose.orientation.x", "pose.orientation.y",
                                                 "pose.orientation.z", "pose.orientation.w",
@@ -80,7 +73,7 @@ TEST(NumericFieldReader, TwistStampedOdometryJointStateAndJoy) {
   twist.twist.linear.y = 0.2;
   twist.twist.linear.z = 0.3;
   twist.twist.angular.z = 0.4;
-  auto bytes = bytesOf(twist);
+  auto bytes = serializedBytes(twist);
   const auto t = readerOf<geometry_msgs::TwistStamped>({"twist.linear", "twist.angular.z"})
                      .read(bytes.data(), bytes.size());
   EXPECT_EQ(values(t), (std::vector<double>{0.1, 0.2, 0.3, 0.4}));
@@ -92,7 +85,7 @@ TEST(NumericFieldReader, TwistStampedOdometryJointStateAndJoy) {
   odom.pose.pose.position.x = 3.0;
   odom.pose.covariance[35] = 9.0;
   odom.twist.twist.angular.z = -0.7;
-  bytes = bytesOf(odom);
+  bytes = serializedBytes(odom);
   const auto o =
       readerOf<nav_msgs::Odometry>({"pose.pose.position.x", "twist.twist.angular.z",
                                     "pose.covariance[35]"})
@@ -105,7 +98,7 @@ TEST(NumericFieldReader, TwistStampedOdometryJointStateAndJoy) {
   js.name = {"shoulder", "elbow"};
   js.position = {0.5, -0.25};
   js.velocity = {1.0, 2.0};
-  bytes = bytesOf(js);
+  bytes = serializedBytes(js);
   const auto j = readerOf<sensor_msgs::JointState>({"position"}).read(bytes.data(), bytes.size());
   EXPECT_EQ(names(j), (std::vector<std::string>{"position[0]", "position[1]"}));
   EXPECT_EQ(values(j), (std::vector<double>{0.5, -0.25}));
@@ -113,7 +106,7 @@ TEST(NumericFieldReader, TwistStampedOdometryJointStateAndJoy) {
   sensor_msgs::Joy joy;
   joy.axes = {0.5f, -1.0f, 0.25f};
   joy.buttons = {1, 0};
-  bytes = bytesOf(joy);
+  bytes = serializedBytes(joy);
   EXPECT_EQ(values(readerOf<sensor_msgs::Joy>({"axes"}).read(bytes.data(), bytes.size())),
             (std::vector<double>{0.5, -1.0, 0.25}));
   EXPECT_EQ(values(readerOf<sensor_msgs::Joy>({"buttons[1]", "axes[2]"})
@@ -201,7 +194,7 @@ TEST(NumericFieldReader, CorruptBytesAreRefusedBeforeAnyAllocation) {
   sensor_msgs::JointState js;
   js.name = {"j0"};
   js.position = {0.5};
-  auto bytes = bytesOf(js);
+  auto bytes = serializedBytes(js);
   const auto reader = readerOf<sensor_msgs::JointState>({"position"});
   const size_t position_count_at = 4 + 8 + 4 + 4 + 4 + 2;  // header, name[1] = "j0"
   const uint32_t huge = 1u << 31;
@@ -209,7 +202,7 @@ TEST(NumericFieldReader, CorruptBytesAreRefusedBeforeAnyAllocation) {
   EXPECT_EQ(errorOf([&] { reader.read(bytes.data(), bytes.size()); }),
             "corrupt sensor_msgs/JointState message (46 bytes): position of 2147483648 entries "
             "needs at least 2147483648 x 8 bytes, only 16 remain");
-  bytes = bytesOf(js);
+  bytes = serializedBytes(js);
   bytes.push_back(0);
   EXPECT_EQ(errorOf([&] { reader.read(bytes.data(), bytes.size()); }),
             "corrupt sensor_msgs/JointState message (47 bytes): 1 bytes left after the last field");

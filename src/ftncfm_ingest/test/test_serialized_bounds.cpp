@@ -19,21 +19,13 @@
 namespace ftncfm::ingest {
 namespace {
 
-template <typename M>
-std::vector<uint8_t> bytesOf(const M& msg) {
-  std::vector<uint8_t> bytes(ros::serialization::serializationLength(msg));
-  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
-  ros::serialization::serialize(out, msg);
-  return bytes;
-}
-
 // Intact passes; one byte short fails; every 4-byte window that holds a small length (the value
 // equals a field's size) rewritten to 2^30 fails.
 template <typename M>
 void expectChecked(const M& msg) {
   const std::string type = ros::message_traits::DataType<M>::value();
   SCOPED_TRACE(type);
-  const auto bytes = bytesOf(msg);
+  const auto bytes = serializedBytes(msg);
   EXPECT_NO_THROW(checkSerializedBounds(type, bytes.data(), bytes.size()));
   EXPECT_THROW(checkSerializedBounds(type, bytes.data(), bytes.size() - 1), std::invalid_argument);
   int corrupted = 0;
