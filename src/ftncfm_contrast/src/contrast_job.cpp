@@ -218,7 +218,7 @@ struct ContrastJob::Impl {
     if (scene) {
       const RebuiltScene rebuilt = rebuildScene(data(), sample_index);
       SceneRenderer& r = renderer();
-      r.render(rebuilt.spec, rebuilt.joint_positions, s.obs.image.width, s.obs.image.height);
+      r.place(rebuilt.spec, rebuilt.joint_positions);  // the oracle's environment; no image needed
       GeneratorParams generator;
       generator.count = count;
       generator.attempts = params.attempts;

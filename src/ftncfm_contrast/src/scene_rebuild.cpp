@@ -99,12 +99,7 @@ SceneRenderer::SceneRenderer(const sim::RenderOptions& options) : options_(optio
 
 SceneRenderer::~SceneRenderer() = default;
 
-Image SceneRenderer::render(const sim::SceneSpec& spec, const std::vector<double>& joint_positions,
-                            int width, int height) {
-  if (width <= 0 || height <= 0) {
-    throw std::invalid_argument("SceneRenderer::render: image size " + std::to_string(width) +
-                                " x " + std::to_string(height) + " is not positive");
-  }
+void SceneRenderer::place(const sim::SceneSpec& spec, const std::vector<double>& joint_positions) {
   if (!env_) {
     env_ = std::make_unique<sim::SimEnv>(spec, options_);
   } else {
@@ -113,11 +108,20 @@ Image SceneRenderer::render(const sim::SceneSpec& spec, const std::vector<double
   // Objects are at the spec's poses now (the rebuild resets to them); the joints come last, so
   // the fingers take their recorded opening, not the reset's.
   env_->setState(joint_positions, {});
+}
+
+Image SceneRenderer::render(const sim::SceneSpec& spec, const std::vector<double>& joint_positions,
+                            int width, int height) {
+  if (width <= 0 || height <= 0) {
+    throw std::invalid_argument("SceneRenderer::render: image size " + std::to_string(width) +
+                                " x " + std::to_string(height) + " is not positive");
+  }
+  place(spec, joint_positions);
   return resizeImage(env_->render(), width, height);
 }
 
 sim::SimEnv& SceneRenderer::env() {
-  if (!env_) throw std::logic_error("SceneRenderer::env: nothing rendered yet");
+  if (!env_) throw std::logic_error("SceneRenderer::env: nothing placed or rendered yet");
   return *env_;
 }
 

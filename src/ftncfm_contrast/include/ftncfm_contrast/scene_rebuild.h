@@ -39,8 +39,10 @@ class SceneRenderer {
   // a bad spec, joint count or size.
   Image render(const sim::SceneSpec& spec, const std::vector<double>& joint_positions, int width,
                int height);
+  // The same state without rendering (for the expert oracle, which needs the environment only).
+  void place(const sim::SceneSpec& spec, const std::vector<double>& joint_positions);
   // The environment left in the last rendered state (for the expert oracle of the templates).
-  // Throws std::logic_error before the first render().
+  // Throws std::logic_error before the first place() or render().
   sim::SimEnv& env();
 
  private:
