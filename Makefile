@@ -16,7 +16,7 @@ CATKIN_ARGS = --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(CURDIR)/$(DEVEL_DIR) 
   -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES='$(PACKAGES)' -j$(JOBS)
 
-.PHONY: setup build demo test check-install bench baseline fuzz lint format clean
+.PHONY: setup build demo test check-install bench baseline tables fuzz lint format clean
 setup:
 	@bash scripts/setup.sh
 
@@ -43,6 +43,11 @@ bench: build
 # The full-data baseline study (resumable; hours on 2 cores): docs/results/full_data.json.
 baseline: build
 	@bash scripts/with-ros.sh bash scripts/full_data_baseline.sh
+
+# The paper's tables on the benchmark (resumable; hours on 2 cores; PHASE=1|2|all, default 1):
+# docs/results/tables.json, the tables in docs/results.md, plots in docs/images (docs/tables.md).
+tables: build
+	@bash scripts/with-ros.sh bash scripts/tables.sh
 
 # libFuzzer (Debian's clang) over ingest's message decoding for FUZZ_SECONDS (default 300);
 # `make test` runs the bounded seeded version (docs/reliability.md).

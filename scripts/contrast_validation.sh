@@ -20,53 +20,13 @@ export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 source "$root/scripts/pinned_kernels.sh"
 export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=17179869184}"
 log() { echo "[contrast $(date +%H:%M:%S)] $*"; }
-# fresh OUT IN...: OUT exists and is newer than every IN.
-fresh() {
-  local out="$1"
-  shift
-  [ -f "$out" ] || return 1
-  for f in "$@"; do [ "$f" -nt "$out" ] && return 1; done
-  return 0
-}
+# shellcheck source=pipeline_inputs.sh
+source "$root/scripts/pipeline_inputs.sh"
 commit="$(git -C "$root" rev-parse HEAD 2>/dev/null || echo unknown)"
 git -C "$root" diff --quiet HEAD 2>/dev/null || commit="$commit+dirty"
 
-log "1/5 benchmark demonstrations ($data/benchmark)"
-"$bin/ftncfm_sim/ftncfm_record" --set benchmark --dir "$data/benchmark"
-
-cache="$data/benchmark.ftds"
-if fresh "$cache" "$data"/benchmark/*.bag && bash "$root/scripts/dataset_cache_current.sh" "$cache"; then
-  log "2/5 ingest: $cache is current"
-else
-  log "2/5 ingest -> $cache"
-  "$bin/ftncfm_ingest/ftncfm_ingest" -o "$cache" "$data"/benchmark/*.bag >"$data/ingest.log" 2>&1
-fi
-
-guide_dir="$data/guide"
-guide="$guide_dir/policy.ckpt"
-mkdir -p "$guide_dir"
-if fresh "$guide" "$cache"; then
-  log "3/5 guide: $guide is current"
-else
-  log "3/5 guide: 10 % of $STANDARD_STEPS steps (seed $SEED) -> $guide"
-  resume=()
-  [ -f "$guide_dir/state.ckpt" ] && [ "$guide_dir/state.ckpt" -nt "$cache" ] &&
-    resume=(--resume "$guide_dir/state.ckpt")
-  "$bin/ftncfm_models/ftncfm_train" --data "$cache" --threads "$THREADS" --seed "$SEED" \
-    --guide-of "$STANDARD_STEPS" --guide-fraction 0.10 --out "$guide" \
-    --state "$guide_dir/state.ckpt" --result "$guide_dir/result.json" "${resume[@]}" \
-    >>"$guide_dir/train.log" 2>&1
-fi
-
-influence="$data/stage1/influence.json"
-if fresh "$influence" "$cache" "$guide"; then
-  log "4/5 stage 1: $influence is current"
-else
-  log "4/5 stage 1 -> $influence"
-  mkdir -p "$data/stage1"
-  "$bin/ftncfm_influence/ftncfm_influence" --data "$cache" --model "$guide" --out "$influence" \
-    --threads "$THREADS" --seed "$SEED" >"$data/stage1/influence.log" 2>&1
-fi
+pipeline_inputs "$data" "$bin" "$THREADS" "$SEED" "$STANDARD_STEPS"
+cache="$CACHE" guide="$GUIDE" influence="$INFLUENCE"
 
 CONTRAST_GUIDE="${CONTRAST_GUIDE:-$guide}"
 stage2="$data/stage2"
@@ -79,12 +39,9 @@ if [ "$CONTRAST_GUIDE" != "$guide" ]; then
 fi
 refined="$stage2/refined.json"
 mkdir -p "$stage2"
-log "5/5 stage 2 with $CONTRAST_GUIDE -> $refined"
+log "stage 2 with $CONTRAST_GUIDE -> $refined"
 start=$(date +%s)
-"$bin/ftncfm_contrast/ftncfm_contrast" --dataset-path "$cache" --model-path "$CONTRAST_GUIDE" \
-  --influence "$influence" --output-path "$refined" --threads "$THREADS" \
-  --validation-json "$stage2/validation.json" --bench-json "$stage2/bench.json" \
-  2>"$stage2/contrast.log"
+run_stage2 "$bin" "$cache" "$CONTRAST_GUIDE" "$influence" "$stage2" "$THREADS"
 /usr/bin/python3 "$root/scripts/contrast_analysis.py" --json "$refined" >"$stage2/per_family.json"
 wall=$(($(date +%s) - start))
 # The results with what produced them (command, data set, guide, commit, load).

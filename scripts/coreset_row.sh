@@ -11,7 +11,9 @@
 #   EXTRA_TRAIN_ARGS (more ftncfm_train flags), THREADS (1). The recipe is the baseline's
 #   (scripts/full_data_baseline.sh; LR BATCH MAX_STEPS EVAL_EVERY PATIENCE LR_DECAYS
 #   LR_DECAY_FACTOR LR_DECAY_LATEST_STEP override it). Writes OUT_DIR/{coreset/, coreset.ftds,
-#   seed<S>/, episodes.jsonl, row.json}.
+#   seed<S>/{policy.ckpt, result.json, episodes.jsonl, evaluation.json}, row.json}.
+# Several seeds of one row may run at once (scripts/tables.sh does): the coreset is made once
+# under a lock, each seed evaluates into its own JSONL, row.json is updated under the lock.
 set -eo pipefail
 [ $# -eq 4 ] || { echo "usage: coreset_row.sh OUT_DIR METHOD RATIO TRAIN_SEED" >&2; exit 2; }
 out="$1" method="$2" ratio="$3" seed="$4"
@@ -29,6 +31,7 @@ export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 source "$root/scripts/pinned_kernels.sh"
 log() { echo "[coreset_row $(date +%H:%M:%S)] $*"; }
 mkdir -p "$out"
+exec 9>"$out/.row.lock"
 
 # 1. The coreset. DISTILL_ARGS is split into flags on purpose.
 # shellcheck disable=SC2206
@@ -36,6 +39,7 @@ distill_args=(--dataset "$DATASET" --method "$method" --ratio "$ratio" --seed "$
   --threads "$THREADS" --out "$out/coreset" --checkpoint "$out/distill.ckpt" ${DISTILL_ARGS:-})
 [ -n "${GUIDE:-}" ] && distill_args+=(--guide "$GUIDE")
 [ -n "${WEIGHTS:-}" ] && distill_args+=(--weights "$WEIGHTS")
+flock 9
 if [ -f "$out/coreset/manifest.json" ]; then
   log "1/4 coreset: $out/coreset kept"
 else
@@ -54,6 +58,7 @@ else
   "$bin/ftncfm_ingest/ftncfm_ingest" -o "$out/coreset.ftds" --segmentation markers \
     "$out/coreset/coreset.bag" >>"$out/ingest.log" 2>&1 || { tail "$out/ingest.log"; exit 1; }
 fi
+flock -u 9
 
 # 3. The policy, with the full-data recipe, on every coreset sample.
 dir="$out/seed$seed"
@@ -77,11 +82,12 @@ fi
 # 4. Closed-loop evaluation on the range's evaluation seeds (resumes from the JSONL).
 log "4/4 evaluation of seed $seed ($EPISODES episodes per task, $SEED_RANGE range)"
 "$bin/ftncfm_sim/ftncfm_evaluate" --name "seed$seed" --episodes "$EPISODES" \
-  --results-jsonl "$out/episodes.jsonl" --seed-base "$RANGE_EVAL_SEED_BASE" --threads 1 \
+  --results-jsonl "$dir/episodes.jsonl" --seed-base "$RANGE_EVAL_SEED_BASE" --threads 1 \
   --policy "checkpoint:$dir/policy.ckpt" --report-json "$dir/evaluation.json" >>"$dir/evaluate.log" 2>&1 ||
   { tail "$dir/evaluate.log"; exit 1; }
+flock 9
 /usr/bin/python3 - "$out" "$method" "$ratio" "$seed" "$SEED_RANGE" "$EPISODES" <<'PY'
-import json, sys
+import json, os, sys
 out, method, ratio, seed, seed_range, episodes = sys.argv[1:]
 manifest = json.load(open(f"{out}/coreset/manifest.json"))
 result = json.load(open(f"{out}/seed{seed}/result.json"))
@@ -100,8 +106,11 @@ row.update({"samples": manifest.get("sample_count"), "dataset_id": manifest.get(
             "distill_seconds": distill_seconds, "seed_range": seed_range,
             "episodes_per_task": int(episodes)})
 row["seeds"][seed] = {"report": report, "train_steps": result.get("steps"),
-                      "train_seconds": result.get("seconds"), "stop_reason": result.get("stop_reason")}
-json.dump(row, open(row_path, "w"), indent=1, sort_keys=True)
+                      "train_seconds": result.get("seconds"), "stop_reason": result.get("stop_reason"),
+                      "episodes_jsonl": f"seed{seed}/episodes.jsonl"}
+with open(row_path + ".tmp", "w") as f:
+    json.dump(row, f, indent=1, sort_keys=True)
+os.replace(row_path + ".tmp", row_path)
 print(json.dumps({"row": row_path, "seed": seed, "train_steps": result.get("steps")}))
 PY
 log "done: $out/row.json"
