@@ -102,6 +102,14 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(recipe node_defaults recipe-node_defaults.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/check_recipe.py ${PROJECT_SOURCE_DIR}/../../docs/results/full_data.json ${PROJECT_SOURCE_DIR}/../ftncfm_models/config/train.yaml ${recipe_result}")
 
+  # The tables' statistics (paired t-test, McNemar) against independently computed values (issue 14).
+  set(table_stats_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-table_stats.xml)
+  catkin_run_tests_target(tables table_stats tables-table_stats.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_table_stats.py ${table_stats_result}")
+  set(tables_report_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-tables_report.xml)
+  catkin_run_tests_target(tables tables_report tables-tables_report.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_tables_report.py ${tables_report_result}")
+
   # Every tool of the workspace answers --help with its usage, exit 0, and writes nothing (issue 16).
   set(tool_help_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tools-tool_help.xml)
   catkin_run_tests_target(tools tool_help tools-tool_help.xml

@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""Checks scripts/tables_report.py on a tables folder made here: success recomputed from the
+per-episode JSONL (a resumed evaluation's repeated episode counted once, the last line winning),
+the paired comparison built from the same (seed, task) pairs, the stages a row needs summed,
+and the results.md section replaced in place on a second run rather than appended.
+Usage: test_tables_report.py [JUNIT_XML]"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, here)
+from junit import write_result  # noqa: E402
+
+TASKS = ("reach_red_cube", "push_red_cube_left_of_plate", "pick_ball_into_bowl")
+
+
+def make_row(root, name, method, outcomes):
+    """outcomes: {seed: {task: [success, ...]}} -> root/name with row.json and JSONLs."""
+    row = {"method": method, "ratio": 0.05, "samples": 9, "distill_seconds": 10.0,
+           "seed_range": "reporting", "episodes_per_task": 2, "seeds": {}}
+    for seed, per_task in outcomes.items():
+        os.makedirs(os.path.join(root, name, f"seed{seed}"))
+        with open(os.path.join(root, name, f"seed{seed}", "episodes.jsonl"), "w") as f:
+            for task, results in per_task.items():
+                for i, success in enumerate(results):
+                    f.write(json.dumps({"task": task, "seed": 2000000000 + i, "success": success}) + "\n")
+            # A resumed evaluation repeated episode 0 of the first task; the repeat is what counts.
+            first = next(iter(per_task))
+            f.write(json.dumps({"task": first, "seed": 2000000000, "success": per_task[first][0]}) + "\n")
+        row["seeds"][seed] = {"train_seconds": 100.0, "train_steps": 300, "stop_reason": "converged",
+                              "episodes_jsonl": f"seed{seed}/episodes.jsonl"}
+    with open(os.path.join(root, name, "row.json"), "w") as f:
+        json.dump(row, f)
+
+
+def problems():
+    found = []
+    with tempfile.TemporaryDirectory() as tmp:
+        tables = os.path.join(tmp, "tables")
+        make_row(tables, "ftncfm_5", "ftncfm", {
+            "101": {TASKS[0]: [True, True], TASKS[1]: [True, False], TASKS[2]: [False, False]},
+            "202": {TASKS[0]: [True, True], TASKS[1]: [True, True], TASKS[2]: [True, False]}})
+        make_row(tables, "random_5", "random", {
+            "101": {TASKS[0]: [True, False], TASKS[1]: [False, False], TASKS[2]: [False, False]},
+            "202": {TASKS[0]: [True, True], TASKS[1]: [False, False], TASKS[2]: [False, False]}})
+        for name, doc in (("guide/result.json", {"seconds": 600.0}), ("influence.json", {"seconds": 300.0}),
+                          ("stage2/bench.json", {"seconds": 500.0}),
+                          ("full_data.json", {"mean": 0.8, "std": 0.1, "train_seconds": 3000.0,
+                                              "per_seed": {}})):
+            os.makedirs(os.path.dirname(os.path.join(tmp, name)), exist_ok=True)
+            with open(os.path.join(tmp, name), "w") as f:
+                json.dump(doc, f)
+        md = os.path.join(tmp, "results.md")
+        with open(md, "w") as f:
+            f.write("# Results\n\nkept text\n")
+        out = os.path.join(tmp, "tables.json")
+        cmd = [sys.executable, os.path.join(here, "tables_report.py"), "--tables-dir", tables,
+               "--full", os.path.join(tmp, "full_data.json"), "--json", out, "--markdown", md,
+               "--images", os.path.join(tmp, "images"), "--commit", "test",
+               "--guide-dir", os.path.join(tmp, "guide"), "--influence", os.path.join(tmp, "influence.json"),
+               "--stage2-dir", os.path.join(tmp, "stage2")]
+        for _ in range(2):
+            run = subprocess.run(cmd, capture_output=True, text=True)
+            if run.returncode != 0:
+                return [f"tables_report.py failed: {run.stderr.strip()[-500:]}"]
+        with open(out) as f:
+            doc = json.load(f)
+        ft, rnd = doc["rows"]["ftncfm_5"], doc["rows"]["random_5"]
+        # Seed 101: (1 + 0.5 + 0) / 3 = 0.5; seed 202: (1 + 1 + 0.5) / 3 = 0.8333.
+        if abs(ft["seeds"]["101"] - 0.5) > 1e-12 or abs(ft["seeds"]["202"] - 2.5 / 3) > 1e-12:
+            found.append(f"ftncfm_5 seeds {ft['seeds']}, expected 0.5 and 0.8333")
+        if abs(ft["mean"] - (0.5 + 2.5 / 3) / 2) > 1e-12:
+            found.append(f"ftncfm_5 mean {ft['mean']}")
+        if ft["end_to_end_seconds"] != 600 + 300 + 500 + 10 + 100:
+            found.append(f"ftncfm_5 end to end {ft['end_to_end_seconds']}, expected 1510")
+        if rnd["end_to_end_seconds"] != 10 + 100:
+            found.append(f"random_5 end to end {rnd['end_to_end_seconds']}, expected 110 (no guide)")
+        test = doc["ttests"].get("random_5")
+        if not test or test["pairs"] != 6:
+            found.append(f"random_5 comparison {test}, expected 6 pairs")
+        elif (test["mcnemar"]["b"], test["mcnemar"]["c"]) != (5, 0):
+            found.append(f"McNemar counts {test['mcnemar']}, expected b 5 c 0")
+        with open(md) as f:
+            text = f.read()
+        if text.count("tables:begin") != 1 or "kept text" not in text:
+            found.append("results.md: the tables section was not replaced in place")
+        for png in ("tables_success_by_ratio.png", "tables_end_to_end.png", "tables_beta.png"):
+            if not os.path.exists(os.path.join(tmp, "images", png)):
+                found.append(f"plot {png} missing")
+    return found
+
+
+if __name__ == "__main__":
+    found = problems()
+    for line in found:
+        print(line)
+    if len(sys.argv) > 1:
+        write_result(sys.argv[1], "tables_report", "tables_report", "report", found)
+    print("tables_report: " + ("FAILED" if found else "ok"))
+    sys.exit(1 if found else 0)
