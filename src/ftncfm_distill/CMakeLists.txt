@@ -72,6 +72,19 @@ target_link_libraries(distill_node ftncfm_distill_ros)
 add_executable(distill_worker src/nodes/distill_worker_main.cpp)
 target_link_libraries(distill_worker ftncfm_distill_ros)
 
+# ftncfm_montage: the coreset montage of the docs (synthetic samples beside their nearest and
+# initial real samples, per task family), Torch-free: ftncfm_core's caches and OpenCV only.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+add_library(ftncfm_montage src/coreset_montage.cpp)
+target_include_directories(ftncfm_montage PUBLIC include)
+target_include_directories(ftncfm_montage SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+  ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ftncfm_montage PUBLIC ${ftncfm_core_LIBRARIES}
+  PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+add_executable(ftncfm_coreset_montage src/tools/coreset_montage_main.cpp)
+target_include_directories(ftncfm_coreset_montage SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(ftncfm_coreset_montage ftncfm_montage)
+
 add_executable(ftncfm_distill_cli src/tools/distill_main.cpp)
 set_target_properties(ftncfm_distill_cli PROPERTIES OUTPUT_NAME ftncfm_distill)
 target_link_libraries(ftncfm_distill_cli ftncfm_coreset)
@@ -84,12 +97,12 @@ add_executable(distill_bench src/tools/distill_bench.cpp)
 target_link_libraries(distill_bench ftncfm_distill ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
 target_compile_definitions(distill_bench PRIVATE NCFM_REFERENCE_PY="${NCFM_REFERENCE_PY}")
 
-install(TARGETS ftncfm_distill ftncfm_coreset ftncfm_distill_ros
+install(TARGETS ftncfm_distill ftncfm_coreset ftncfm_distill_ros ftncfm_montage
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS distill_bench distill_node distill_worker RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS ftncfm_distill_cli RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS ftncfm_coreset_montage ftncfm_distill_cli RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(PROGRAMS src/tools/ncfm_reference.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -140,6 +153,16 @@ if(CATKIN_ENABLE_TESTING)
                              DISTILL_CLI="$<TARGET_FILE:ftncfm_distill_cli>"
                              INGEST_CLI="${ingest_cli}" TRAIN_CLI="${train_cli}")
   add_dependencies(test_distill_cli ftncfm_distill_cli ${other_commands})
+
+  # The montage on two tiny caches written by the test; its command for the exit statuses.
+  catkin_add_gtest(test_coreset_montage test/test_coreset_montage.cpp)
+  target_include_directories(test_coreset_montage SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+                             ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_coreset_montage ftncfm_montage ${OpenCV_LIBS}
+                        nlohmann_json::nlohmann_json gtest_main)
+  target_compile_definitions(test_coreset_montage PRIVATE
+                             MONTAGE_CLI="$<TARGET_FILE:ftncfm_coreset_montage>")
+  add_dependencies(test_coreset_montage ftncfm_coreset_montage)
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_distill_node test/distill_node.test test/test_distill_node.cpp)

@@ -20,6 +20,8 @@
   <!-- The ROS-free distillation library (LibTorch from Debian's libtorch-dev). -->
   <depend>libtorch-dev</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
+  <!-- ftncfm_coreset_montage draws and writes its picture with OpenCV. -->
+  <depend>opencv</depend>
   <!-- The bench runs src/tools/ncfm_reference.py on Debian's python3-torch. -->
   <exec_depend>python3-torch</exec_depend>
   <test_depend>rosunit</test_depend>
