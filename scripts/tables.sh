@@ -14,7 +14,8 @@
 #   ROWS     only these rows (space-separated names), in this order
 #   SEEDS    training seeds of the reporting rows (default: the reporting range's 101 202 303)
 #   LANES    rows x seeds trained at once (default 2: one 1-thread training per core)
-#   EPISODES evaluation episodes per task (default 30); FTNCFM_DATA (default data)
+#   EPISODES evaluation episodes per task (default 30; DEV_EPISODES, default 20, for the
+#            development-range beta sweep, as every development study); FTNCFM_DATA (default data)
 #   REPORT_ONLY=1 only rewrite the JSON, tables and plots from what exists
 # The guide, stage 1 and stage 2 are the pipeline's defaults (seed 42, 10 % of the development
 # recipe's 16,000 steps), the inputs of scripts/contrast_validation.sh, made here when missing.
@@ -25,6 +26,7 @@ bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
 PHASE="${PHASE:-1}"
 LANES="${LANES:-2}"
 EPISODES="${EPISODES:-30}"
+DEV_EPISODES="${DEV_EPISODES:-20}"
 INPUT_THREADS="${INPUT_THREADS:-2}"
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 source "$root/scripts/pinned_kernels.sh"
@@ -76,7 +78,7 @@ fi
 # row_settings NAME: the method, ratio, weights, seeds and seed range of one row.
 row_settings() {
   local name="$1"
-  METHOD="" WEIGHTS="" DISTILL_ARGS="" ROW_SEEDS="$SEEDS" ROW_RANGE=reporting
+  METHOD="" WEIGHTS="" DISTILL_ARGS="" ROW_SEEDS="$SEEDS" ROW_RANGE=reporting ROW_EPISODES="$EPISODES"
   RATIO="0.$(printf '%02d' "${name##*_}")"
   [ "${name##*_}" = 10 ] && RATIO=0.10
   case "$name" in
@@ -95,6 +97,7 @@ row_settings() {
       fresh "$WEIGHTS" "$refined" ||
         /usr/bin/python3 "$root/scripts/reweight_beta.py" "$refined" "$beta" "$WEIGHTS"
       METHOD=ftncfm DISTILL_ARGS="--weight-field refined_weight" ROW_SEEDS=42 ROW_RANGE=development
+      ROW_EPISODES="$DEV_EPISODES"
       ;;
     *) echo "unknown row '$name'" >&2; return 2 ;;
   esac
@@ -126,7 +129,7 @@ run_unit() {  # run_unit NAME SEED
   fi
   log "$name seed $seed: start ($METHOD at $RATIO, $ROW_RANGE range)"
   DATASET="$CACHE" GUIDE="$GUIDE" WEIGHTS="$WEIGHTS" DISTILL_ARGS="$DISTILL_ARGS" \
-    SEED_RANGE="$ROW_RANGE" EPISODES="$EPISODES" THREADS=1 \
+    SEED_RANGE="$ROW_RANGE" EPISODES="$ROW_EPISODES" THREADS=1 \
     bash "$root/scripts/coreset_row.sh" "$out/$name" "$METHOD" "$RATIO" "$seed" \
     >>"$out/$name.log" 2>&1 || { log "$name seed $seed: FAILED (see $out/$name.log)"; return 1; }
   log "$name seed $seed: done ($(tail -n 2 "$out/$name.log" | head -n 1))"
