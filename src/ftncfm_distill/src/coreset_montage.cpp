@@ -1,6 +1,7 @@
 #include "ftncfm_distill/coreset_montage.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -281,6 +282,34 @@ void writeMontageImage(const Image& image, const std::string& path) {
   if (!written) throw std::runtime_error("montage " + path + ": cannot write");
 }
 
+double meanAbsoluteDifference(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height || a.rgb.size() != b.rgb.size()) {
+    throw std::invalid_argument("meanAbsoluteDifference: images of different sizes");
+  }
+  if (a.rgb.empty()) return 0.0;
+  double sum = 0.0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) sum += std::abs(int(a.rgb[i]) - int(b.rgb[i]));
+  return sum / (255.0 * static_cast<double>(a.rgb.size()));
+}
+
+double meanAbsoluteLaplacian(const Image& image) {
+  if (image.width < 3 || image.height < 3) return 0.0;
+  double sum = 0.0;
+  size_t count = 0;
+  for (int y = 1; y + 1 < image.height; ++y) {
+    for (int x = 1; x + 1 < image.width; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        const int v = 4 * image.pixel(x, y)[c] - image.pixel(x - 1, y)[c] -
+                      image.pixel(x + 1, y)[c] - image.pixel(x, y - 1)[c] -
+                      image.pixel(x, y + 1)[c];
+        sum += std::abs(v);
+        ++count;
+      }
+    }
+  }
+  return sum / (255.0 * static_cast<double>(count));
+}
+
 CoresetMontageResult makeCoresetMontage(const CoresetMontageSpec& spec) {
   const MontageManifest manifest = readMontageManifest(spec.manifest_path);
   if (manifest.samples.empty()) {
@@ -335,11 +364,39 @@ CoresetMontageResult makeCoresetMontage(const CoresetMontageSpec& spec) {
   result.montage = composeMontage(blocks, spec.scale);
   writeMontageImage(result.montage.image, spec.out_path);
 
+  // Drift from the init and high-frequency content over all of a family's samples, not only the
+  // shown ones.
+  struct Drift {
+    double from_init = 0.0, laplacian_synthetic = 0.0, laplacian_init = 0.0;
+    size_t count = 0;
+  };
+  std::map<std::string, Drift> drift;
+  for (const MontageSample& s : manifest.samples) {
+    if (s.init_id.empty()) continue;
+    const Image& synthetic =
+        imageOf(coreset, coreset_index, s.id, "the synthetic sample", spec.coreset_path);
+    const Image& init =
+        imageOf(data, data_index, s.init_id, "init_real_id of " + s.id, spec.dataset_path);
+    if (synthetic.width != init.width || synthetic.height != init.height) continue;
+    Drift& d = drift[taskFamily(s.task)];
+    d.from_init += meanAbsoluteDifference(synthetic, init);
+    d.laplacian_synthetic += meanAbsoluteLaplacian(synthetic);
+    d.laplacian_init += meanAbsoluteLaplacian(init);
+    ++d.count;
+  }
   nlohmann::ordered_json families = nlohmann::ordered_json::object();
   for (const MontageFamily& f : result.families) {
     families[f.family] = {{"samples", f.samples},
                           {"shown", f.shown.size()},
                           {"median_nearest_distance", f.median_nearest_distance}};
+    const Drift& d = drift[f.family];
+    if (d.count > 0) {
+      const double n = static_cast<double>(d.count);
+      families[f.family]["compared_with_init"] = d.count;
+      families[f.family]["mean_abs_difference_from_init"] = d.from_init / n;
+      families[f.family]["mean_abs_laplacian_synthetic"] = d.laplacian_synthetic / n;
+      families[f.family]["mean_abs_laplacian_init"] = d.laplacian_init / n;
+    }
   }
   const nlohmann::ordered_json summary = {{"montage", spec.out_path},
                                           {"width", result.montage.image.width},

@@ -312,5 +312,29 @@ TEST(CoresetMontage, Command) {
   EXPECT_NE(bad.output.find("toy.bag/42/1"), std::string::npos) << bad.output;
 }
 
+// The summary's drift figures: a difference of one level in every byte is 1/255; a flat image
+// has no Laplacian, a single bright interior pixel has 4 * 255 at itself and 255 at its four
+// neighbours (all interior here), over 3 x 3 interior pixels and 3 channels.
+TEST(CoresetMontage, DriftFigures) {
+  Image a;
+  a.width = 5;
+  a.height = 5;
+  a.rgb.assign(5 * 5 * 3, 100);
+  Image b = a;
+  for (uint8_t& v : b.rgb) v = 101;
+  EXPECT_DOUBLE_EQ(meanAbsoluteDifference(a, b), 1.0 / 255.0);
+  EXPECT_DOUBLE_EQ(meanAbsoluteLaplacian(a), 0.0);
+  Image spot;
+  spot.width = 5;
+  spot.height = 5;
+  spot.rgb.assign(5 * 5 * 3, 0);
+  for (int c = 0; c < 3; ++c) spot.pixel(2, 2)[c] = 255;
+  EXPECT_NEAR(meanAbsoluteLaplacian(spot), (4.0 + 4.0) / 9.0, 1e-12);
+  Image small = a;
+  small.width = 4;
+  small.rgb.resize(4 * 5 * 3);
+  EXPECT_THROW(meanAbsoluteDifference(a, small), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ftncfm::distill

@@ -91,6 +91,15 @@ Montage composeMontage(const std::vector<MontageBlock>& blocks, int scale);
 // throws std::runtime_error naming the file.
 void writeMontageImage(const Image& image, const std::string& path);
 
+// How far synthesis moved an image, for the summary (issue 14's investigation): the mean absolute
+// pixel difference of two equally sized images, in [0, 1]; throws std::invalid_argument on sizes
+// that differ.
+double meanAbsoluteDifference(const Image& a, const Image& b);
+
+// High-frequency content: the mean absolute 4-neighbour Laplacian over the interior pixels and
+// channels, in units of the 0-255 range (0 for an image under 3 x 3).
+double meanAbsoluteLaplacian(const Image& image);
+
 struct CoresetMontageSpec {
   std::string manifest_path, coreset_path, dataset_path, out_path;
   int per_family = 4;
@@ -101,7 +110,10 @@ struct CoresetMontageSpec {
 struct CoresetMontageResult {
   Montage montage;
   std::vector<MontageFamily> families;
-  std::string summary_json;  // one line: the file, and per family samples, shown, median distance
+  // One line: the file, and per family samples, shown, median nearest distance and, over every
+  // sample initialised from a real one, the mean absolute difference from that init and the mean
+  // absolute Laplacian of the synthetic images and of their inits.
+  std::string summary_json;
 };
 
 // Reads the manifest and both caches, checks that the coreset cache holds every manifest sample
