@@ -55,6 +55,12 @@ esac
 rows="${ROWS:-$rows}"
 
 report() {
+  # The synthetic images beside their nearest real samples, per family, and how far they drifted.
+  if [ -f "$out/ftncfm_5/coreset.ftds" ]; then
+    "$bin/ftncfm_distill/ftncfm_coreset_montage" --manifest "$out/ftncfm_5/coreset/manifest.json" \
+      --coreset "$out/ftncfm_5/coreset.ftds" --dataset "$data/benchmark.ftds" \
+      --out "$root/docs/images/coreset_montage_ftncfm_5.png" >"$out/ftncfm_5/montage.json"
+  fi
   /usr/bin/python3 "$root/scripts/tables_report.py" --tables-dir "$out" \
     --full "$root/docs/results/full_data.json" --json "$root/docs/results/tables.json" \
     --markdown "$root/docs/results.md" --images "$root/docs/images" --commit "$commit" \

@@ -305,6 +305,20 @@ def markdown(doc):
         shown = (", ".join(f"{k} {v:.3g}" for k, v in value.items()) if isinstance(value, dict)
                  else f"{value:.3f}")
         lines.append(f"| {name} | {g['target']} | {shown} | {'yes' if g['met'] else '**no**'} |")
+    images = doc.get("synthetic_images")
+    if images:
+        lines += ["", "### The synthetic images of `ftncfm_5`", "",
+                  "![montage](images/coreset_montage_ftncfm_5.png)", "",
+                  "Per family, over every coreset sample (`ftncfm_coreset_montage`): the mean absolute "
+                  "pixel difference from the real sample it was initialised from, and the mean absolute "
+                  "Laplacian (high-frequency content) of the synthetic images and of those real inits, "
+                  "in units of the 0-255 range.", "",
+                  "| family | samples | drift from init | Laplacian, synthetic | Laplacian, real init | median nearest distance |",
+                  "|---|---|---|---|---|---|"]
+        for fam, f in images.get("families", {}).items():
+            lines.append(f"| {fam} | {f['samples']} | {f.get('mean_abs_difference_from_init', 0):.3f} | "
+                         f"{f.get('mean_abs_laplacian_synthetic', 0):.3f} | {f.get('mean_abs_laplacian_init', 0):.3f} | "
+                         f"{f['median_nearest_distance']:.3f} |")
     lines += ["", "Plots (made by the same command): ![success by ratio](images/tables_success_by_ratio.png) "
               "![end-to-end time](images/tables_end_to_end.png) ![beta](images/tables_beta.png)", "", END]
     return "\n".join(lines) + "\n"
@@ -444,6 +458,7 @@ def main():
                               "that needs them (their seconds are counted in each such row)."),
         "inputs": {"guide": args.guide_dir, "influence": args.influence, "stage2": args.stage2_dir,
                    "dataset_id": (load_json(args.influence, {}) or {}).get("dataset_id")},
+        "synthetic_images": load_json(os.path.join(args.tables_dir, "ftncfm_5", "montage.json")),
         "command": "make tables (scripts/tables.sh)",
         "commit": args.commit,
     }
