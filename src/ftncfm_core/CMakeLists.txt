@@ -28,7 +28,8 @@ add_library(ftncfm_core
   src/text_numbers.cpp
   src/shard_scheduler.cpp
   src/blob_cache.cpp
-  src/subprocess.cpp)
+  src/subprocess.cpp
+  src/job_files.cpp)
 target_include_directories(ftncfm_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
