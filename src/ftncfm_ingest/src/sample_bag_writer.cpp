@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 #include "ftncfm_core/bag_layout.h"
@@ -78,8 +79,12 @@ void writeSampleBag(const std::string& path, const std::vector<Sample>& samples,
   // Same directory as the target, so the rename is atomic; ".partial" keeps the ".bag" name out of
   // globs that pick up recordings.
   const std::string tmp = path + ".partial" + std::to_string(::getpid());
+  // A bag whose file failed (a full disk, a file-size limit) throws again from every close(), so
+  // from its destructor too, which would end the process: such a bag is never destroyed (its file
+  // is emptied and removed below, so the leak holds no disk space).
+  auto owned = std::make_unique<rosbag::Bag>();
+  rosbag::Bag& bag = *owned;
   try {
-    rosbag::Bag bag;
     bag.open(tmp, rosbag::bagmode::Write);
     bag.setCompression(compression);
     for (size_t k = 0; k < samples.size(); ++k) {
@@ -121,7 +126,9 @@ void writeSampleBag(const std::string& path, const std::vector<Sample>& samples,
     bag.close();
     fs::rename(tmp, target);
   } catch (const std::exception& error) {
+    if (bag.isOpen()) static_cast<void>(owned.release());
     std::error_code ignored;
+    fs::resize_file(tmp, 0, ignored);
     fs::remove(tmp, ignored);
     throw std::runtime_error("cannot write bag " + path + ": " + error.what());
   }
