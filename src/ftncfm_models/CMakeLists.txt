@@ -85,6 +85,9 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(${test_name} PRIVATE test_support/include)
     target_link_libraries(${test_name} ftncfm_models gtest_main)
   endforeach()
+  # ftncfm_train's refusals at start and its writes past a file-size limit (issue 15).
+  target_compile_definitions(test_model_jobs PRIVATE TRAIN_CLI="$<TARGET_FILE:ftncfm_train>")
+  add_dependencies(test_model_jobs ftncfm_train)
 
   catkin_add_gtest(test_policy_node_image test/test_policy_node_image.cpp)
   target_link_libraries(test_policy_node_image ftncfm_models_ros gtest_main)

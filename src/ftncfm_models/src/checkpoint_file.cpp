@@ -1,11 +1,9 @@
 #include "checkpoint_file.h"
 
 #include "ftncfm_core/checksum.h"
+#include "ftncfm_core/job_files.h"
 
-#include <unistd.h>
-#include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -81,25 +79,7 @@ void writeCheckpointFile(const std::string& path, const CheckpointFile& file) {
   }
   putInt<uint64_t>(out, fnv1a64(out));
 
-  const std::filesystem::path target(path);
-  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
-    stream.write(out.data(), static_cast<std::streamsize>(out.size()));
-    stream.flush();
-    if (!stream) {
-      stream.close();
-      std::remove(temporary.c_str());
-      throw std::runtime_error("cannot write checkpoint '" + path + "'");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, target, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error("cannot write checkpoint '" + path + "': " + error.message());
-  }
+  writeFileAtomically(path, out);  // names the file and the reason (a full disk) on failure
 }
 
 CheckpointFile readCheckpointFile(const std::string& path, const std::string& expected_kind,

@@ -45,7 +45,7 @@ void ModelConfig::validate() const {
   }
   requirePositive(layers, "layers");
   requirePositive(feedforward, "feedforward");
-  if (dropout < 0.0 || dropout >= 1.0) {
+  if (!(dropout >= 0.0 && dropout < 1.0)) {  // NaN too
     throw std::invalid_argument("ModelConfig.dropout must be in [0, 1)");
   }
   requirePositive(max_instruction_tokens, "max_instruction_tokens");

@@ -12,6 +12,9 @@
 #include <stdexcept>
 
 #include "checkpoint_file.h"
+#include "ftncfm_core/checksum.h"
+#include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_models/policy_net.h"
 #include "policy_model_io.h"
@@ -66,10 +69,30 @@ TrainingProgress progressFromJson(const nlohmann::json& j) {
 
 double numberOrNan(const nlohmann::json& j) { return j.is_null() ? NAN : j.get<double>(); }
 
+std::string indicesHash(const std::vector<size_t>& indices) {
+  std::vector<uint64_t> values(indices.begin(), indices.end());
+  return hex64(
+      fnv1a64(reinterpret_cast<const uint8_t*>(values.data()), values.size() * sizeof(uint64_t)));
+}
+
+// What a training state must have been written on to be resumed: the data sets' ids (the cache
+// checksum, datasetId) and which of their samples train and validate.
+nlohmann::json inputsJson(const TrainingSet& set) {
+  const std::string train_id = datasetId(*set.train_data);
+  const std::string validation_id = set.validation_data == nullptr ? ""
+                                    : set.validation_data == set.train_data
+                                        ? train_id
+                                        : datasetId(*set.validation_data);
+  return {{"train_data", train_id},
+          {"train_indices", indicesHash(set.train_indices)},
+          {"validation_data", validation_id},
+          {"validation_indices", indicesHash(set.validation_indices)}};
+}
+
 void saveTrainingState(const std::string& path, const TrainingConfig& config,
-                       const TrainingSet& set, const PolicyModel& model,
-                       const torch::optim::AdamW& optimizer, const LoopState& loop,
-                       double elapsed_seconds) {
+                       const TrainingSet& set, const nlohmann::json& inputs,
+                       const PolicyModel& model, const torch::optim::AdamW& optimizer,
+                       const LoopState& loop, double elapsed_seconds) {
   std::ostringstream rng;
   rng << loop.rng;
   nlohmann::json evaluations = nlohmann::json::array();
@@ -84,6 +107,7 @@ void saveTrainingState(const std::string& path, const TrainingConfig& config,
         {"weight_decay", config.weight_decay},
         {"augment_shift_pixels", config.augment_shift_pixels},
         {"train_count", set.train_indices.size()},
+        {"inputs", inputs},
         {"rng", rng.str()},
         {"order", loop.order},
         {"cursor", loop.cursor},
@@ -122,7 +146,7 @@ struct ResumedState {
 };
 
 ResumedState loadTrainingState(const std::string& path, const TrainingConfig& config,
-                               const TrainingSet& set) {
+                               const TrainingSet& set, const nlohmann::json& inputs) {
   const CheckpointFile file = readCheckpointFile(path, kStateKind, kTrainingStateVersion);
   for (const char* blob : {"weights", "optimizer", "torch_generator"}) {
     if (file.blobs.count(blob) == 0) {
@@ -172,6 +196,25 @@ ResumedState loadTrainingState(const std::string& path, const TrainingConfig& co
           std::to_string(t.at("weight_decay").get<double>()) + ", augment_shift_pixels " +
           std::to_string(t.at("augment_shift_pixels").get<int>()) +
           "; the new run must use the same");
+    }
+    if (t.at("seed").get<uint64_t>() != config.seed) {
+      throw std::invalid_argument("it was trained with seed " +
+                                  std::to_string(t.at("seed").get<uint64_t>()) + ", not " +
+                                  std::to_string(config.seed));
+    }
+    // States written before the inputs were recorded: the sample count below is all there is.
+    if (t.contains("inputs") && t.at("inputs") != inputs) {
+      const auto& was = t.at("inputs");
+      const std::string train = was.value("train_data", std::string());
+      const std::string validation = was.value("validation_data", std::string());
+      if (train == inputs.at("train_data") && validation == inputs.at("validation_data")) {
+        throw std::invalid_argument(
+            "it was trained on other train or validation samples of data set " + train);
+      }
+      throw std::invalid_argument("it was trained on data set " + train + " (validation " +
+                                  validation + "), this run is on " +
+                                  inputs.at("train_data").get<std::string>() + " (validation " +
+                                  inputs.at("validation_data").get<std::string>() + ")");
     }
     if (t.at("train_count").get<size_t>() != set.train_indices.size() ||
         loop.order.size() != set.train_indices.size() || loop.cursor > loop.order.size()) {
@@ -234,8 +277,10 @@ void TrainingConfig::validate() const {
     if (!ok) throw std::invalid_argument("TrainingConfig." + message);
   };
   require(threads > 0, "threads must be positive");
-  require(learning_rate > 0.0, "learning_rate must be positive");
-  require(weight_decay >= 0.0, "weight_decay must not be negative");
+  require(learning_rate > 0.0 && std::isfinite(learning_rate),
+          "learning_rate must be positive and finite");
+  require(weight_decay >= 0.0 && std::isfinite(weight_decay),
+          "weight_decay must be finite and not negative");
   require(batch_size > 0, "batch_size must be positive");
   require(eval_every > 0, "eval_every must be positive");
   require(patience > 0, "patience must be positive");
@@ -249,6 +294,12 @@ void TrainingConfig::validate() const {
   require(augment_shift_pixels >= 0, "augment_shift_pixels must not be negative");
   require(log_every > 0, "log_every must be positive");
   require(checkpoint_every >= 0, "checkpoint_every must not be negative");
+  // The architecture now, before any data is loaded; the data's sizes are filled in from it later.
+  ModelConfig architecture = model;
+  architecture.state_dim = std::max(architecture.state_dim, 0);
+  architecture.action_dim = std::max(architecture.action_dim, 1);
+  architecture.vocabulary_size = std::max(architecture.vocabulary_size, 2);
+  architecture.validate();
 }
 
 TrainingSet TrainingSet::split(const Dataset& data) {
@@ -266,7 +317,9 @@ TrainingSet TrainingSet::all(const Dataset& train, const Dataset* validation) {
 }
 
 int64_t guideBudgetSteps(int64_t standard_steps, double fraction) {
-  if (fraction <= 0.0) throw std::invalid_argument("guide budget fraction must be positive");
+  if (!(fraction > 0.0 && std::isfinite(fraction))) {
+    throw std::invalid_argument("guide budget fraction must be positive and finite");
+  }
   return std::max<int64_t>(1, std::llround(static_cast<double>(standard_steps) * fraction));
 }
 
@@ -285,6 +338,10 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   checkIndices(set.validation_data, set.validation_indices, "validation");
   torch::set_num_threads(config.threads);
   if (config.tune_malloc) tuneMallocForTorch();
+  // A file-size limit then fails the state's write, named, instead of killing the process.
+  reportFileSizeLimitAsError();
+  const bool states = !config.checkpoint_path.empty() || !config.resume_from.empty();
+  const nlohmann::json inputs = states ? inputsJson(set) : nlohmann::json();
   const auto start = Clock::now();
   const size_t train_count = set.train_indices.size();
   const size_t batch_size = std::min(static_cast<size_t>(config.batch_size), train_count);
@@ -294,7 +351,7 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   LoopState loop;
   std::string optimizer_state;
   if (!config.resume_from.empty()) {
-    ResumedState resumed = loadTrainingState(config.resume_from, config, set);
+    ResumedState resumed = loadTrainingState(config.resume_from, config, set, inputs);
     model.emplace(std::move(resumed.model));
     loop = std::move(resumed.loop);
     optimizer_state = std::move(resumed.optimizer);
@@ -329,7 +386,8 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   auto elapsed = [&] { return loop.elapsed_seconds + secondsSince(start); };
   auto checkpoint = [&] {
     if (!config.checkpoint_path.empty()) {
-      saveTrainingState(config.checkpoint_path, config, set, *model, optimizer, loop, elapsed());
+      saveTrainingState(config.checkpoint_path, config, set, inputs, *model, optimizer, loop,
+                        elapsed());
     }
   };
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/job_files.h"
 
 namespace ftncfm::models {
 
@@ -54,6 +55,16 @@ TrainingJobResult runTrainingJob(const TrainingJobSpec& spec, const TrainingCall
   if (spec.dataset_path.empty()) throw std::invalid_argument("dataset_path is empty");
   if (spec.checkpoint_path.empty()) throw std::invalid_argument("checkpoint_path is empty");
   const TrainingConfig config = spec.options.resolved();
+  // Missing inputs and outputs that cannot be written are refused now, not after the training.
+  requireInputFile("dataset_path", spec.dataset_path);
+  if (!spec.validation_dataset_path.empty()) {
+    requireInputFile("validation_dataset_path", spec.validation_dataset_path);
+  }
+  if (!config.resume_from.empty()) requireInputFile("training state", config.resume_from);
+  requireWritableFile("checkpoint_path", spec.checkpoint_path);
+  if (!config.checkpoint_path.empty()) {
+    requireWritableFile("training state", config.checkpoint_path);
+  }
   DatasetCacheInfo info;
   const Dataset data = loadDatasetCache(spec.dataset_path, &info);
   std::optional<Dataset> validation;

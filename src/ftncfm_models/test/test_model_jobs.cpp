@@ -1,10 +1,16 @@
 // training_job and feature_job without ROS, on the influence tests' tiny fixture.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
+#include <sstream>
 #include <string>
+#include <utility>
 
 #include "ftncfm_core/checksum.h"
 #include "ftncfm_core/dataset_cache.h"
@@ -176,6 +182,83 @@ TEST_F(ModelJobsTest, CancelledTrainingJobLeavesAStateThatResumesExactly) {
   const auto resumed = runTrainingJob(spec, {}, nullptr);
   EXPECT_EQ(resumed.training.steps, 10);
   EXPECT_EQ(resumed.training.model.flatParameters(), uninterrupted.training.model.flatParameters());
+}
+
+// ftncfm_train as a script runs it: status and output (stdout and stderr).
+std::pair<int, std::string> runTrainCli(const std::string& arguments, const std::string& dir,
+                                        const std::string& prefix = "") {
+  const std::string log = dir + "/cli.log";
+  const std::string command =
+      prefix + std::string(TRAIN_CLI) + " " + arguments + " > " + log + " 2>&1";
+  const int raw = std::system(command.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text.str()};
+}
+
+std::string tinyCliOptions() {
+  return " --image-size 16 --cnn-channels 8,16 --d-model 16 --heads 2 --layers 1"
+         " --feedforward 32 --action-hidden 16 --batch 4 --budget-steps 3 --threads 1";
+}
+
+// Issue 15: a missing input, an output that cannot be written and a bad number end the command at
+// start with exit 2 and the option's name, before the data set is loaded (which, at the
+// benchmark's size, is where the old command found an unwritable output only after training).
+TEST_F(ModelJobsTest, TrainCliRefusesBadFilesAndNumbersBeforeLoading) {
+  std::ofstream(dir_ + "/a_file") << "x";
+  const std::string data = " --data " + files_.dataset_path + tinyCliOptions();
+  const std::string out = " --out " + dir_ + "/policy.ckpt";
+  const std::pair<std::string, std::string> bad[] = {
+      {" --data " + dir_ + "/missing.ftds" + out, "--data '" + dir_ + "/missing.ftds' does not"},
+      {data + out + " --validation-data " + dir_ + "/missing.ftds",
+       "--validation-data '" + dir_ + "/missing.ftds' does not exist"},
+      {data + out + " --resume " + dir_ + "/missing.state",
+       "--resume '" + dir_ + "/missing.state'"},
+      {data + " --out " + dir_ + "/a_file/policy.ckpt",
+       "--out '" + dir_ + "/a_file/policy.ckpt' cannot be written (" + dir_ + "/a_file is not a"},
+      {data + " --out " + dir_, "--out '" + dir_ + "' cannot be written (it is a folder)"},
+      {data + out + " --state " + dir_ + "/a_file/s", "--state '" + dir_ + "/a_file/s' cannot be"},
+      {data + out + " --result /dev/full", "--result '/dev/full' cannot be written (not a regular"},
+      {data + out + " --before-decay-out " + dir_ + "/a_file/b", "--before-decay-out '"},
+      {data + out + " --lr nan", "training option lr: bad value 'nan' (not a number)"},
+      {data + out + " --max-steps 5.5", "training option max_steps: bad value '5.5'"},
+      {data + out + " --heads 3", "ModelConfig.d_model (16) must be divisible by heads (3)"},
+  };
+  for (const auto& [arguments, reason] : bad) {
+    SCOPED_TRACE(arguments);
+    const auto [status, output] = runTrainCli(arguments, dir_);
+    EXPECT_EQ(status, 2) << output;
+    EXPECT_NE(output.find(reason), std::string::npos) << output;
+    EXPECT_EQ(output.find("validation) from"), std::string::npos) << "loaded the data: " << output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ + "/policy.ckpt"));
+}
+
+// Issue 15: past the file-size limit (RLIMIT_FSIZE; SIGXFSZ is ignored, not fatal) the command
+// names the file and fails; the previous checkpoint and summary at those paths stay as they were
+// and no temporary is left beside them.
+TEST_F(ModelJobsTest, TrainCliReportsAFullDiskAndKeepsThePreviousFiles) {
+  const std::string args = " --data " + files_.dataset_path + tinyCliOptions() + " --out " + dir_ +
+                           "/policy.ckpt --result " + dir_ + "/result.json";
+  const auto first = runTrainCli(args, dir_);
+  ASSERT_EQ(first.first, 0) << first.second;
+  const auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string policy = bytes(dir_ + "/policy.ckpt"), result = bytes(dir_ + "/result.json");
+  ASSERT_GT(policy.size(), 4096u);
+  const auto full = runTrainCli(args + " --seed 9", dir_, "prlimit --fsize=4096 ");
+  EXPECT_EQ(full.first, 1) << full.second;
+  EXPECT_NE(full.second.find("cannot write '" + dir_ + "/policy.ckpt': File too large"),
+            std::string::npos)
+      << full.second;
+  EXPECT_EQ(bytes(dir_ + "/policy.ckpt"), policy);
+  EXPECT_EQ(bytes(dir_ + "/result.json"), result);
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
 }
 
 TEST_F(ModelJobsTest, FeatureSetCoversEverySampleOnceWithTheModelsFeatures) {

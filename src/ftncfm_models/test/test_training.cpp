@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 
+#include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_models/test_support/tiny_model.h"
 #include "ftncfm_models/training.h"
@@ -274,6 +276,75 @@ TEST_F(TrainingTest, RejectsMismatchedResumeAndBadConfig) {
   auto bad = tinyConfig();
   bad.patience = 0;
   EXPECT_THROW(train(data, bad), std::invalid_argument);
+}
+
+std::string resumeError(const TrainingSet& set, const TrainingConfig& config) {
+  try {
+    train(set, config);
+  } catch (const std::runtime_error& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// All training samples of `data` but one (the first or the last).
+TrainingSet allButOne(const Dataset& data, bool first) {
+  TrainingSet set = TrainingSet::split(data);
+  set.train_indices.erase(first ? set.train_indices.begin() : set.train_indices.end() - 1);
+  return set;
+}
+
+// Issue 15: a state resumes only on the data set (by id), the samples and the seed it was written
+// with; another data set or other samples of the same count, or another seed, are refused, not
+// continued silently.
+TEST_F(TrainingTest, AResumeChecksTheDataSetTheSamplesAndTheSeed) {
+  const Dataset data = test::tinyDataset(4, 6, 1);
+  auto config = tinyConfig();
+  config.budget_steps = 2;
+  config.checkpoint_path = path("state.ckpt");
+  train(allButOne(data, false), config);
+
+  auto resume = tinyConfig();
+  resume.budget_steps = 4;
+  resume.resume_from = path("state.ckpt");
+  const Dataset other = test::tinyDataset(4, 6, 1, 2);  // the same counts, other samples
+  const std::string error = resumeError(allButOne(other, false), resume);
+  EXPECT_NE(error.find("it was trained on data set " + datasetId(data)), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("this run is on " + datasetId(other)), std::string::npos) << error;
+  EXPECT_NE(resumeError(allButOne(data, true), resume).find("other train or validation samples"),
+            std::string::npos)
+      << resumeError(allButOne(data, true), resume);
+  resume.seed = 2;
+  EXPECT_NE(resumeError(allButOne(data, false), resume).find("it was trained with seed 1, not 2"),
+            std::string::npos)
+      << resumeError(allButOne(data, false), resume);
+  resume.seed = 1;
+  EXPECT_EQ(resumeError(allButOne(data, false), resume), "");
+}
+
+// Checked before any data is loaded (ftncfm_train exits 2): a rate that is not finite, an
+// architecture that cannot be built, a guide fraction that is not a number.
+TEST_F(TrainingTest, BadNumbersAndArchitecturesAreRefusedByValidate) {
+  auto config = tinyConfig();
+  EXPECT_NO_THROW(config.validate());
+  config.learning_rate = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config = tinyConfig();
+  config.weight_decay = NAN;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config = tinyConfig();
+  config.model.dropout = NAN;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config = tinyConfig();
+  config.model.heads = 3;  // d_model 32
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config = tinyConfig();
+  config.model.image_encoder = "bogus";
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  EXPECT_THROW(guideBudgetSteps(100, NAN), std::invalid_argument);
+  EXPECT_THROW(guideBudgetSteps(100, std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
 }
 
 }  // namespace

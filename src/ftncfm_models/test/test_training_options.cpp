@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "ftncfm_models/training_options.h"
 
@@ -51,6 +53,38 @@ TEST(TrainingOptions, BadInputNamesTheOption) {
   EXPECT_THROW(setTrainingOption(o, "coordinate_channels", "maybe"), std::invalid_argument);
   setTrainingOption(o, "patience", "0");
   EXPECT_THROW(o.resolved(), std::invalid_argument);  // validate() runs
+}
+
+// Issue 15: the whole text is the value (std::stoll read "12abc" as 12 and "5.5" as 5), finite
+// ("inf" trained to NaN and wrote the checkpoint), a seed is not negative ("-1" became 2^64 - 1),
+// an int fits; the architecture is checked by resolved(), before any data is loaded.
+TEST(TrainingOptions, ValuesAreWholeFiniteAndInRange) {
+  const std::pair<const char*, const char*> bad[] = {{"lr", "nan"},
+                                                     {"lr", "inf"},
+                                                     {"weight_decay", "-nan"},
+                                                     {"max_steps", "12abc"},
+                                                     {"max_steps", "5.5"},
+                                                     {"seed", "-1"},
+                                                     {"batch", "99999999999"},
+                                                     {"dropout", "nan"},
+                                                     {"cnn_channels", "8,x"},
+                                                     {"guide_fraction", "nan"},
+                                                     {"threads", ""}};
+  for (const auto& [name, value] : bad) {
+    TrainingRunOptions o;
+    try {
+      setTrainingOption(o, name, value);
+      ADD_FAILURE() << name << " " << value << " was accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what())
+                    .find(std::string("training option ") + name + ": bad value '" + value + "'"),
+                std::string::npos)
+          << error.what();
+    }
+  }
+  TrainingRunOptions o;
+  setTrainingOption(o, "image_encoder", "bogus");
+  EXPECT_THROW(o.resolved(), std::invalid_argument);
 }
 
 TEST(TrainingOptions, GuideOfSetsTheBudget) {

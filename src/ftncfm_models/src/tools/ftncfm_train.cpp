@@ -3,16 +3,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "ftncfm_core/checksum.h"
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_models/model_config_json.h"
 #include "ftncfm_models/training_options.h"
 
@@ -121,6 +121,18 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--data and --out are required");
     }
     config = options.resolved();
+    // Missing inputs and outputs that cannot be written: refused now, not after the training.
+    ftncfm::requireInputFile("--data", data_path);
+    if (!validation_path.empty()) ftncfm::requireInputFile("--validation-data", validation_path);
+    if (!config.resume_from.empty()) ftncfm::requireInputFile("--resume", config.resume_from);
+    const std::pair<const char*, std::string> outputs[] = {
+        {"--out", out_path},
+        {"--state", config.checkpoint_path},
+        {"--result", result_path},
+        {"--before-decay-out", before_decay_path}};
+    for (const auto& [flag, path] : outputs) {
+      if (!path.empty()) ftncfm::requireWritableFile(flag, path);
+    }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "ftncfm_train: %s\n%s", error.what(), kUsage);
     return 2;
@@ -180,9 +192,7 @@ int main(int argc, char** argv) {
                                 {"lr_decay_steps", result.lr_decay_steps},
                                 {"weights_fnv1a64", weightsFingerprint(result.model)},
                                 {"recipe", recipeJson(config)}};
-      const std::filesystem::path path(result_path);
-      if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-      std::ofstream(result_path) << summary.dump(2) << "\n";
+      ftncfm::writeFileAtomically(result_path, summary.dump(2) + "\n");
     }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "ftncfm_train: %s\n", error.what());
