@@ -3,6 +3,7 @@
 #include <ATen/ATen.h>
 
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -171,8 +172,23 @@ void exportCoreset(const std::string& dir, const std::string& bag_basename, cons
   manifest.bag = bag_basename + ".bag";
   ingest::SampleBagOptions options;
   options.callerid = "/ftncfm_distill";
-  ingest::writeSampleBag(dir + "/" + manifest.bag, coreset.samples, state_names, options);
-  writeFileAtomically(dir + "/manifest.json", manifestJson(manifest));
+  // Both files whole beside their targets before either replaces a previous coreset, so a failed
+  // write (a full disk) leaves that one as it was. The old manifest goes before the renames: a
+  // stop between them leaves no manifest (no finished coreset), never an old one over a new bag.
+  const std::string bag = dir + "/" + manifest.bag, manifest_path = dir + "/manifest.json";
+  const std::string bag_new = bag + ".new", manifest_new = manifest_path + ".new";
+  try {
+    ingest::writeSampleBag(bag_new, coreset.samples, state_names, options);
+    writeFileAtomically(manifest_new, manifestJson(manifest));
+  } catch (const std::exception&) {
+    std::error_code ignored;
+    std::filesystem::remove(bag_new, ignored);
+    std::filesystem::remove(manifest_new, ignored);
+    throw;
+  }
+  std::filesystem::remove(manifest_path);
+  std::filesystem::rename(bag_new, bag);
+  std::filesystem::rename(manifest_new, manifest_path);
 }
 
 }  // namespace distill

@@ -5,8 +5,11 @@
 #include <memory>
 #include <stdexcept>
 
+#include <torch/cuda.h>
+
 #include "ftncfm_core/checksum.h"
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_distill/coreset_export.h"
 #include "ftncfm_distill/distiller.h"
@@ -27,11 +30,35 @@ bool needsWeights(const std::string& method) {
   return method == "ftncfm" || method == "random_weights" || method == "topk";
 }
 
-void requireFile(const std::string& what, const std::string& path) {
-  if (path.empty()) throw std::invalid_argument(what + " is not given");
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    throw std::invalid_argument(what + " '" + path + "' does not exist or is not a file");
+// A file's own problem (not a data set cache, not a results file) as a bad argument.
+template <typename Read>
+auto readAtStart(const Read& read) {
+  try {
+    return read();
+  } catch (const std::runtime_error& error) {
+    throw std::invalid_argument(error.what());
+  }
+}
+
+// "cpu", "cuda", "cuda:1": refused by name when torch cannot parse it (availability is checked
+// where the tasks run, see requireDeviceHere).
+void requireDeviceName(const std::string& device) {
+  try {
+    const at::Device parsed(device);
+    (void)parsed;
+  } catch (const c10::Error&) {
+    throw std::invalid_argument("device '" + device +
+                                "' is not a device (expected cpu, cuda or cuda:N)");
+  }
+}
+
+void requireDeviceHere(const std::string& device) {
+  const at::Device parsed(device);
+  const bool missing_gpu =
+      parsed.has_index() && static_cast<size_t>(parsed.index()) >= torch::cuda::device_count();
+  if (parsed.is_cuda() && (!torch::cuda::is_available() || missing_gpu)) {
+    throw std::invalid_argument("device '" + device +
+                                "' is not available here (LibTorch without CUDA, or no such GPU)");
   }
 }
 
@@ -67,20 +94,33 @@ void validate(const CoresetJobSpec& spec, bool weights_file_pending) {
                                 "' (expected base_score or refined_weight)");
   }
   if (spec.out_dir.empty()) throw std::invalid_argument("output directory is not given");
-  requireFile("data set", spec.dataset_path);
+  // Outputs that cannot be written are refused now, not after the work.
+  requireWritableFolder("output directory", spec.out_dir);
+  requireInputFile("data set", spec.dataset_path);
+  const DatasetCacheInfo data =
+      readAtStart([&] { return readDatasetCacheInfo(spec.dataset_path); });
   if (isNcfmMethod(spec.method)) {
-    requireFile("guide checkpoint", spec.guide_path);
+    requireInputFile("guide checkpoint", spec.guide_path);
     validate(spec.params);
-  } else if (!spec.guide_path.empty()) {
-    requireFile("guide checkpoint", spec.guide_path);
-  }
-  if (needsWeights(spec.method)) {
-    if (spec.weights_path.empty()) {
-      throw std::invalid_argument("method " + spec.method + " needs a weights file (--weights)");
+    requireDeviceName(spec.params.device);
+    if (!spec.params.checkpoint_path.empty()) {
+      requireWritableFile("checkpoint", spec.params.checkpoint_path);
     }
-    if (!weights_file_pending) requireFile("weights file", spec.weights_path);
-  } else if (!spec.weights_path.empty() && !weights_file_pending) {
-    requireFile("weights file", spec.weights_path);
+  } else if (!spec.guide_path.empty()) {
+    requireInputFile("guide checkpoint", spec.guide_path);
+  }
+  if (needsWeights(spec.method) && spec.weights_path.empty()) {
+    throw std::invalid_argument("method " + spec.method + " needs a weights file (--weights)");
+  }
+  if (!spec.weights_path.empty() && !weights_file_pending) {
+    requireInputFile("weights file", spec.weights_path);
+    const std::string weights_id = readAtStart(
+        [&] { return readSampleWeights(spec.weights_path, spec.weight_field).dataset_id; });
+    if (weights_id != data.id) {
+      throw std::invalid_argument("weights file " + spec.weights_path +
+                                  " was computed on data set " + weights_id + ", not on " +
+                                  data.id + " (" + spec.dataset_path + ")");
+    }
   }
 }
 
@@ -106,10 +146,13 @@ std::vector<TaskAssignment> taskAssignments(const RealTaskSet& real,
 
 CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallbacks& callbacks) {
   validate(spec);
+  // A file-size limit then fails the write that passes it, named, instead of killing the process.
+  reportFileSizeLimitAsError();
   const auto stage = [&](const char* name) {
     if (callbacks.stage) callbacks.stage(name);
   };
-  // The output directory first, so an unwritable one fails before the work, not after it.
+  const bool local_tasks = !(spec.params.independent_tasks && callbacks.distribute_tasks);
+  if (isNcfmMethod(spec.method) && local_tasks) requireDeviceHere(spec.params.device);
   std::error_code created;
   std::filesystem::create_directories(spec.out_dir, created);
   if (created || !std::filesystem::is_directory(spec.out_dir)) {
@@ -120,6 +163,11 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
   models::setTorchThreads(spec.threads);
   // Large freed tensors stay on the heap: without this the weighted real side ran 2.6x slower.
   tuneMallocForTorch();
+  // The guide first: it is small, the data set large, and a bad guide should fail at once.
+  std::unique_ptr<models::PolicyModel> model;
+  if (!spec.guide_path.empty()) {
+    model = std::make_unique<models::PolicyModel>(models::PolicyModel::load(spec.guide_path));
+  }
   DatasetCacheInfo info;
   Dataset data = loadDatasetCache(spec.dataset_path, &info);
   // The bag names the state entries; a data set without names cannot be exported.
@@ -133,10 +181,6 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
   if (!spec.weights_path.empty()) {
     weights =
         std::make_unique<SampleWeights>(readSampleWeights(spec.weights_path, spec.weight_field));
-  }
-  std::unique_ptr<models::PolicyModel> model;
-  if (!spec.guide_path.empty()) {
-    model = std::make_unique<models::PolicyModel>(models::PolicyModel::load(spec.guide_path));
   }
 
   RealDataOptions options;

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -51,6 +52,19 @@ std::string dataFingerprint(const std::vector<RealTaskData>& tasks) {
                     {"actions", task.actions.sizes().vec()}});
   }
   return json.dump();
+}
+
+// What else a checkpoint must agree on, as 16 hex digits each: the frozen network's parameters
+// (another guide) and the real samples' images, states and actions (the same ids ingested anew).
+std::string tensorsHash(const std::vector<at::Tensor>& tensors) {
+  uint64_t hash = 14695981039346656037ull;
+  for (const at::Tensor& tensor : tensors) {
+    const at::Tensor bytes = tensor.detach().to(at::kCPU).contiguous();
+    hash = fnv1a64(bytes.data_ptr(), bytes.nbytes(), hash);
+  }
+  std::ostringstream hex;
+  hex << std::hex << std::setw(16) << std::setfill('0') << hash;
+  return hex.str();
 }
 
 std::string archiveBytes(torch::serialize::OutputArchive& archive) {
@@ -116,6 +130,9 @@ struct Distiller::Impl {
   // standardized_lr: per task the std of each state / action dimension over its real samples.
   std::vector<at::Tensor> state_scales, action_scales;
   std::string fingerprint;
+  // tensorsHash of the network and of the real tasks, computed before the real tasks' inputs are
+  // dropped (prepareRealFeatures) or at the first save or load before that.
+  mutable std::string network_hash, contents_hash;
   std::unique_ptr<torch::optim::SGD> psi_optimizer;
   // The minibatch rows of each task and their gradients, between backward and step.
   struct MinibatchGradients {
@@ -135,6 +152,16 @@ struct Distiller::Impl {
   } stats;
   bool plateaued = false;
   bool resumed = false;
+
+  void hashInputs() const {
+    if (!network_hash.empty()) return;
+    network_hash = tensorsHash(network.parameters());
+    std::vector<at::Tensor> contents;
+    for (const RealTaskData& task : real) {
+      contents.insert(contents.end(), {task.images, task.states, task.actions});
+    }
+    contents_hash = tensorsHash(contents);
+  }
 
   // Computes the real features once; false when cancelled in between chunks.
   bool prepareRealFeatures(const std::function<bool()>& cancelled) {
@@ -166,6 +193,7 @@ struct Distiller::Impl {
       }
     }
     real_features = std::move(computed);
+    hashInputs();  // for checkpoints, while the inputs are here
     // Only the features are needed from here on; drop this copy's references to the inputs.
     for (RealTaskData& task : real) {
       task.images = task.states = task.actions = task.features = at::Tensor();
@@ -284,6 +312,7 @@ struct Distiller::Impl {
   }
 
   void save(const std::string& path) const {
+    hashInputs();
     const PlateauTracker::State& tracker = plateau.state();
     const nlohmann::json header = {
         {"iteration", iteration},
@@ -298,6 +327,8 @@ struct Distiller::Impl {
         {"budgets", budgets},
         {"trajectory", trajectoryJson(params)},
         {"data", fingerprint},
+        {"network", network_hash},
+        {"contents", contents_hash},
         {"params", paramsJson(params)},
     };
     DistillCheckpoint checkpoint;
@@ -322,6 +353,18 @@ struct Distiller::Impl {
     if (header.at("data").get<std::string>() != fingerprint) {
       throw std::runtime_error("distill checkpoint '" + path +
                                "' was written for other real data (ids, p or shapes differ)");
+    }
+    // Checkpoints written before these keys existed are resumed on the checks above.
+    hashInputs();
+    if (header.contains("network") && header.at("network").get<std::string>() != network_hash) {
+      throw std::runtime_error("distill checkpoint '" + path +
+                               "' was written with another feature network (the guide's "
+                               "parameters differ)");
+    }
+    if (header.contains("contents") && header.at("contents").get<std::string>() != contents_hash) {
+      throw std::runtime_error("distill checkpoint '" + path +
+                               "' was written for other real data (the images, states or "
+                               "actions of its samples differ)");
     }
     for (const char* blob : {"tensors", "psi_optimizer"}) {
       if (checkpoint.blobs.count(blob) == 0) {

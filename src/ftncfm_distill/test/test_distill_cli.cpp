@@ -6,8 +6,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include "ftncfm_core/dataset_cache.h"
@@ -43,9 +46,10 @@ class DistillCliTest : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete dir_; }
 
-  static CliRun run(const std::string& arguments) {
+  static CliRun run(const std::string& arguments, const std::string& prefix = "") {
     const std::string log = dir_->file("cli.log");
-    const std::string command = std::string(DISTILL_CLI) + " " + arguments + " > " + log + " 2>&1";
+    const std::string command =
+        prefix + std::string(DISTILL_CLI) + " " + arguments + " > " + log + " 2>&1";
     CliRun result;
     const int raw = std::system(command.c_str());
     result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -167,6 +171,10 @@ TEST_F(DistillCliTest, HelpAndBadArgumentsDoNoWork) {
       {" --method ftncfm --weights /nonexistent/influence.json", "weights file '/nonexistent"},
       {" --method random --ratio abc", "--ratio: bad value 'abc' (not a number)"},
       {" --method random --frobnicate 1", "unknown option '--frobnicate'"},
+      {" --method uniform_ncfm --ratio nan", "--ratio: bad value 'nan' (not a number)"},
+      {" --method uniform_ncfm --iterations 0", "max_iterations must be positive"},
+      {" --method uniform_ncfm --psi-lr inf", "--psi-lr: bad value 'inf' (not a number)"},
+      {" --method uniform_ncfm --device tpu", "device 'tpu' is not a device"},
   };
   for (const auto& [arguments, reason] : bad) {
     SCOPED_TRACE(arguments);
@@ -193,20 +201,94 @@ TEST_F(DistillCliTest, ProblemsFoundAfterLoadingFailBeforeTheWork) {
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("2 state entries but 0 state names"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("iteration"), std::string::npos) << r.output;
-  // Weights computed on another data set are refused by id.
+}
+
+// Issue 15: weights of another data set, outputs that cannot be written (under a regular file, a
+// file where the folder goes, a folder or a device where the checkpoint goes) and a file that is
+// not what its option says are bad arguments: exit 2 at start, before anything is loaded.
+TEST_F(DistillCliTest, ForeignWeightsAndUnwritableOutputsAreRefusedAtStart) {
+  const Dataset data = loadDatasetCache(files_.dataset_path);
   const std::string foreign = dir_->file("foreign.json");
   test::writeWeightsFile(foreign, data, "0123456789abcdef", test::testScore);
-  const CliRun w = run(common() + " --weights " + foreign + " --method ftncfm --ratio 0.2 --out " +
-                       dir_->file("foreign"));
-  EXPECT_EQ(w.status, 1) << w.output;
-  EXPECT_NE(w.output.find("was computed on data set 0123456789abcdef"), std::string::npos)
-      << w.output;
-  // An output directory that cannot be made.
-  std::ofstream(dir_->file("a_file")) << "x";
-  const CliRun o =
-      run(common() + " --method uniform_ncfm --ratio 0.2 --out " + dir_->file("a_file") + "/sub");
-  EXPECT_EQ(o.status, 1) << o.output;
-  EXPECT_NE(o.output.find("cannot create output directory"), std::string::npos) << o.output;
+  const std::string file = dir_->file("a_file");
+  std::ofstream(file) << "x";
+  const std::string ncfm = common() + " --method uniform_ncfm --ratio 0.2";
+  const std::string out = " --out " + dir_->file("refused");
+  const std::map<std::string, std::string> bad = {
+      {common() + " --weights " + foreign + " --method ftncfm" + out,
+       "was computed on data set 0123456789abcdef, not on " + datasetId(data)},
+      {ncfm + " --out " + file + "/sub",
+       "output directory '" + file + "/sub' cannot be written (" + file + " is not a folder)"},
+      {ncfm + " --out " + file, "output directory '" + file + "' cannot be written (it is not a"},
+      {ncfm + out + " --checkpoint " + dir_->str(), "checkpoint '" + dir_->str() + "' cannot be"},
+      {ncfm + out + " --checkpoint " + file + "/ck", "checkpoint '" + file + "/ck' cannot be"},
+      {ncfm + out + " --checkpoint /dev/full", "checkpoint '/dev/full' cannot be written (not a"},
+      {"--dataset " + files_.dataset_path + " --method uniform_ncfm" + out,
+       "guide checkpoint is not given"},
+      {"--dataset " + files_.model_path + " --method random" + out, "not a data set cache"},
+      {"--dataset " + files_.dataset_path + " --weights " + files_.model_path + " --method topk" +
+           out,
+       "weights file " + files_.model_path + " is not JSON"},
+  };
+  for (const auto& [arguments, reason] : bad) {
+    SCOPED_TRACE(arguments);
+    const CliRun r = run(arguments);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(reason), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("ftncfm_distill: load"), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_->file("refused")));
+}
+
+// Issue 15: a write that fails (past the file-size limit: SIGXFSZ is ignored, not fatal; or the
+// manifest's, here a folder where its temporary is renamed to) names the file, exits 1 and leaves
+// the previous coreset's bag and manifest as they were, with no temporary beside them.
+TEST_F(DistillCliTest, AFailedWriteLeavesThePreviousCoresetWhole) {
+  const std::string out = dir_->file("kept");
+  const std::string arguments = common() + " --method uniform_ncfm --ratio 0.2 --out " + out;
+  ASSERT_EQ(run(arguments).status, 0);
+  const auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string bag = bytes(out + "/coreset.bag"), manifest = bytes(out + "/manifest.json");
+  const auto expectKept = [&](const CliRun& r, const std::string& reason) {
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find(reason), std::string::npos) << r.output;
+    EXPECT_EQ(bytes(out + "/coreset.bag"), bag);
+    EXPECT_EQ(bytes(out + "/manifest.json"), manifest);
+    std::set<std::string> names;
+    for (const auto& entry : fs::directory_iterator(out)) names.insert(entry.path().filename());
+    EXPECT_EQ(names, (std::set<std::string>{"coreset.bag", "manifest.json"}));
+  };
+  const std::string other_seed = std::regex_replace(arguments, std::regex("--seed 5"), "--seed 6");
+  expectKept(run(other_seed, "prlimit --fsize=" + std::to_string(bag.size() / 2) + " "),
+             "cannot write bag " + out + "/coreset.bag.new: Error");
+  fs::create_directories(out + "/manifest.json.new");
+  expectKept(run(other_seed), "cannot write '" + out + "/manifest.json.new'");
+}
+
+// Issue 15: the same command again after a run that left its checkpoint (a finished one here; a
+// killed one in scripts/faults_stage3_check.sh) resumes from it and writes the same coreset bag,
+// byte for byte, as a run without a checkpoint.
+TEST_F(DistillCliTest, TheSameCommandAgainResumesToTheSameBag) {
+  const std::string arguments = common() + " --method uniform_ncfm --ratio 0.2 --iterations 6" +
+                                " --checkpoint-every 2 --checkpoint " + dir_->file("same.ckpt");
+  ASSERT_EQ(run(arguments + " --out " + dir_->file("same1")).status, 0);
+  ASSERT_TRUE(fs::is_regular_file(dir_->file("same.ckpt")));
+  const CliRun again = run(arguments + " --out " + dir_->file("same2"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  const CliRun plain = run(common() + " --method uniform_ncfm --ratio 0.2 --iterations 6 --out " +
+                           dir_->file("same3"));
+  ASSERT_EQ(plain.status, 0) << plain.output;
+  const auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(bytes(dir_->file("same2") + "/coreset.bag"),
+            bytes(dir_->file("same1") + "/coreset.bag"));
+  EXPECT_EQ(bytes(dir_->file("same3") + "/coreset.bag"),
+            bytes(dir_->file("same1") + "/coreset.bag"));
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -391,6 +393,47 @@ TEST(Distiller, ACheckpointOfOtherParametersOrDataIsRefused) {
   Distiller right(network, {randomTask(0, 40, 10)}, params);
   right.loadCheckpoint(dir + "/run.ckpt");
   expectSameState(distiller, right);
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 15: the same ids, p and shapes are not enough: a checkpoint of another feature network
+// (another guide) or of other sample contents (the same ids ingested anew) is refused too; one
+// written before these checks existed (no "network"/"contents" in its header) resumes as before.
+TEST(Distiller, ACheckpointOfAnotherNetworkOrOtherContentsIsRefused) {
+  const std::string dir = scratchDir("refuse_inputs");
+  ToyFeatures network(48, 4, 3, 2);
+  const DistillParams params = smallParams();
+  Distiller distiller(network, {randomTask(0, 40, 10)}, params);
+  distiller.step();
+  distiller.saveCheckpoint(dir + "/run.ckpt");
+  const auto loadError = [&](FeatureNetwork& net, RealTaskData task) {
+    Distiller other(net, {std::move(task)}, params);
+    try {
+      other.loadCheckpoint(dir + "/run.ckpt");
+    } catch (const std::runtime_error& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  ToyFeatures another(48, 4, 3, 2);
+  {
+    at::NoGradGuard no_grad;
+    another.weight().add_(0.5);
+  }
+  EXPECT_NE(loadError(another, randomTask(0, 40, 10)).find("another feature network"),
+            std::string::npos);
+  RealTaskData redrawn = randomTask(0, 40, 10);
+  redrawn.images.select(0, 0).fill_(0.25);
+  EXPECT_NE(loadError(network, redrawn).find("images, states or actions"), std::string::npos);
+  EXPECT_EQ(loadError(network, randomTask(0, 40, 10)), "");
+
+  DistillCheckpoint old = readDistillCheckpoint(dir + "/run.ckpt");
+  nlohmann::json header = nlohmann::json::parse(old.header);
+  header.erase("network");
+  header.erase("contents");
+  old.header = header.dump();
+  writeDistillCheckpoint(dir + "/run.ckpt", old);
+  EXPECT_EQ(loadError(another, randomTask(0, 40, 10)), "");
   std::filesystem::remove_all(dir);
 }
 

@@ -67,8 +67,9 @@ Coreset coresetFromSelection(const Dataset& data, const RealTaskSet& real,
 
 std::string manifestJson(const CoresetManifest& manifest);
 
-// <dir>/<bag_basename>.bag and <dir>/manifest.json, each written atomically; the manifest last, so
-// a manifest always describes a whole bag. Sets manifest.samples and manifest.bag.
+// <dir>/<bag_basename>.bag and <dir>/manifest.json: both written in full beside their targets,
+// then renamed, the manifest last, so a manifest always describes a whole bag and a failed write
+// leaves the previous pair intact. Sets manifest.samples and manifest.bag.
 void exportCoreset(const std::string& dir, const std::string& bag_basename, const Coreset& coreset,
                    const std::vector<std::string>& state_names, CoresetManifest manifest);
 
