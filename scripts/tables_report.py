@@ -312,7 +312,7 @@ def markdown(doc):
                   "Per family, over every coreset sample (`ftncfm_coreset_montage`): the mean absolute "
                   "pixel difference from the real sample it was initialised from, and the mean absolute "
                   "Laplacian (high-frequency content) of the synthetic images and of those real inits, "
-                  "in units of the 0-255 range.", "",
+                  "as fractions of the full intensity range (255 = 1).", "",
                   "| family | samples | drift from init | Laplacian, synthetic | Laplacian, real init | median nearest distance |",
                   "|---|---|---|---|---|---|"]
         for fam, f in images.get("families", {}).items():

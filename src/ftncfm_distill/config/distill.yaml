@@ -41,7 +41,7 @@ real_side: sampled       # sampled (minibatches drawn by p; the default, docs/di
 real_batch: 256          # samples per task per iteration, sampled only
 init: real_by_p          # real_by_p | gaussian
 init_noise_std: 0.2      # gaussian only: image noise std around 0.5
-synthetic_lr: 0.01       # AdamW descent on the synthetic tensors
+synthetic_lr: 0.001      # AdamW descent on the synthetic tensors (0.01 painted noise: docs/lab-log.md, 2)
 standardized_lr: true    # states/actions step lr x their per-dimension std over the task's real samples (false: raw units)
 synthetic_schedule: cosine  # constant | cosine | step
 checkpoint_every: 100    # iterations between NCFM checkpoints (also at the end and on cancel)

@@ -97,7 +97,7 @@ void writeMontageImage(const Image& image, const std::string& path);
 double meanAbsoluteDifference(const Image& a, const Image& b);
 
 // High-frequency content: the mean absolute 4-neighbour Laplacian over the interior pixels and
-// channels, in units of the 0-255 range (0 for an image under 3 x 3).
+// channels, as a fraction of the full intensity range (255 = 1; 0 for an image under 3 x 3).
 double meanAbsoluteLaplacian(const Image& image);
 
 struct CoresetMontageSpec {

@@ -93,7 +93,7 @@ struct DistillParams {
 
   // Descent on the synthetic tensors: AdamW. Weight decay defaults to 0 because decoupled decay
   // pulls pixels towards black and states towards 0; it is there for completeness.
-  double synthetic_lr = 0.01;
+  double synthetic_lr = 0.001;
   // true: a synthetic state or action dimension steps lr x (that dimension's standard deviation
   // over the task's real training samples), i.e. lr in standardized units; pixels keep lr in
   // [0, 1] units. false: every tensor in its raw units (one lr for a joint angle in radians and a

@@ -367,7 +367,7 @@ def command_bench(args):
         "real_batch": args.real_batch, "init": "real_by_p",
         "loss": {"alpha": 0.5, "beta": 0.5, "phase_clamp": 1e-12},
         "psi": {"norm": args.psi_norm, "frequencies": args.frequencies, "frequency_scale": 1.0},
-        "synthetic_lr": 0.01, "standardized_lr": True, "synthetic_beta1": 0.9, "synthetic_beta2": 0.999,
+        "synthetic_lr": 0.001, "standardized_lr": True, "synthetic_beta1": 0.9, "synthetic_beta2": 0.999,
         "synthetic_weight_decay": 0.0,
         "synthetic_schedule": {"kind": "cosine", "min_lr_fraction": 0.1, "step_size": 500,
                                "gamma": 0.5},
