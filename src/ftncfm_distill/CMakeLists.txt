@@ -45,7 +45,9 @@ add_library(ftncfm_distill
   src/row_adamw.cpp
   src/distiller.cpp)
 target_include_directories(ftncfm_distill PUBLIC include)
-target_link_libraries(ftncfm_distill PUBLIC ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(ftncfm_distill SYSTEM PRIVATE ${ftncfm_core_INCLUDE_DIRS})
+target_link_libraries(ftncfm_distill PUBLIC ${TORCH_LIBRARIES}
+  PRIVATE ${ftncfm_core_LIBRARIES} nlohmann_json::nlohmann_json)
 
 # Only guide_features.cpp includes <torch/torch.h> (via policy_net.h); the rest use ATen or nothing.
 add_library(ftncfm_coreset
