@@ -14,3 +14,14 @@ def write_result(path, suite, classname, name, problems):
                   ' errors="0" skipped="0">\n'
                   f'  <testcase classname="{classname}" name="{name}">{failure}</testcase>\n'
                   '</testsuite>\n')
+
+
+def report_check(suite, name, problems, result_path=None):
+    """Prints each problem and the verdict, writes the JUnit result when a path is given, and
+    returns the exit status (1 when there are problems)."""
+    for line in problems:
+        print(line)
+    if result_path:
+        write_result(result_path, suite, suite, name, problems)
+    print(f"{suite}: " + ("FAILED" if problems else "ok"))
+    return 1 if problems else 0

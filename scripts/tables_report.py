@@ -15,9 +15,9 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from coreset_rows_table import FAMILIES, family  # noqa: E402
 from table_stats import mcnemar_exact, paired_t_test  # noqa: E402
 
-FAMILIES = ("reach", "push", "pick/place")
 BEGIN = "<!-- tables:begin (scripts/tables_report.py writes this part) -->"
 END = "<!-- tables:end -->"
 # The order rows appear in; the label says what each is, in the paper's words.
@@ -39,14 +39,6 @@ NEEDS = {
     "no_contrast": ("guide", "influence", "distillation", "coreset_train"),
 }
 COMPARED = ("random_5", "topk_5", "no_contrast_5", "random_weights_5", "uniform_ncfm_5")
-
-
-def family(task):
-    if task.startswith("reach"):
-        return "reach"
-    if task.startswith("push"):
-        return "push"
-    return "pick/place"
 
 
 def load_json(path, default=None):

@@ -7,7 +7,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from junit import write_result  # noqa: E402
+from junit import report_check  # noqa: E402
 from table_stats import mcnemar_exact, paired_t_test, student_t_two_sided_p  # noqa: E402
 
 
@@ -44,10 +44,5 @@ def problems():
 
 
 if __name__ == "__main__":
-    found = problems()
-    for line in found:
-        print(line)
-    if len(sys.argv) > 1:
-        write_result(sys.argv[1], "table_stats", "table_stats", "p_values", found)
-    print("table_stats: " + ("FAILED" if found else "ok"))
-    sys.exit(1 if found else 0)
+    result_path = sys.argv[1] if len(sys.argv) > 1 else None
+    sys.exit(report_check("table_stats", "p_values", problems(), result_path))

@@ -12,7 +12,7 @@ import tempfile
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from junit import write_result  # noqa: E402
+from junit import report_check  # noqa: E402
 
 TASKS = ("reach_red_cube", "push_red_cube_left_of_plate", "pick_ball_into_bowl")
 
@@ -94,10 +94,5 @@ def problems():
 
 
 if __name__ == "__main__":
-    found = problems()
-    for line in found:
-        print(line)
-    if len(sys.argv) > 1:
-        write_result(sys.argv[1], "tables_report", "tables_report", "report", found)
-    print("tables_report: " + ("FAILED" if found else "ok"))
-    sys.exit(1 if found else 0)
+    result_path = sys.argv[1] if len(sys.argv) > 1 else None
+    sys.exit(report_check("tables_report", "report", problems(), result_path))
