@@ -16,7 +16,13 @@
 #   LANES    rows x seeds trained at once (default 2: one 1-thread training per core)
 #   EPISODES evaluation episodes per task (default 30; DEV_EPISODES, default 20, for the
 #            development-range beta sweep, as every development study); FTNCFM_DATA (default data)
-#   REPORT_ONLY=1 only rewrite the JSON, tables and plots from what exists
+#   REPORT_ONLY=1 only rewrite the JSON, tables and plots from what exists; REPORT=0 never
+#            touch them (a rerun check or a lab study into another OUT)
+#   OUT      where the rows go (default DATA/tables)
+#   SEED_RANGE  reporting (default) or development: the training and evaluation seeds of every
+#            row but the beta sweep (the lab's studies run on development; EPISODES then defaults
+#            to DEV_EPISODES)
+#   PHASE_BINS  episode phases of the phase_ftncfm rows (default 5; scripts/phase_balance.py)
 # The guide, stage 1 and stage 2 are the pipeline's defaults (seed 42, 10 % of the development
 # recipe's 16,000 steps), the inputs of scripts/contrast_validation.sh, made here when missing.
 set -eo pipefail
@@ -25,20 +31,23 @@ data="${FTNCFM_DATA:-$root/data}"
 bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
 PHASE="${PHASE:-1}"
 LANES="${LANES:-2}"
-EPISODES="${EPISODES:-30}"
 DEV_EPISODES="${DEV_EPISODES:-20}"
+SEED_RANGE="${SEED_RANGE:-reporting}"
+if [ "$SEED_RANGE" = development ]; then EPISODES="${EPISODES:-$DEV_EPISODES}"; fi
+EPISODES="${EPISODES:-30}"
+PHASE_BINS="${PHASE_BINS:-5}"
 INPUT_THREADS="${INPUT_THREADS:-2}"
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 source "$root/scripts/pinned_kernels.sh"
 export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=17179869184}"
 # shellcheck source=seed_ranges.sh
 source "$root/scripts/seed_ranges.sh"
-seed_range reporting
+seed_range "$SEED_RANGE"
 SEEDS="${SEEDS:-$RANGE_TRAIN_SEEDS}"
 # shellcheck source=pipeline_inputs.sh
 source "$root/scripts/pipeline_inputs.sh"
 log() { echo "[tables $(date +%H:%M:%S)] $*"; }
-out="$data/tables"
+out="${OUT:-$data/tables}"
 mkdir -p "$out"
 commit="$(git -C "$root" rev-parse HEAD 2>/dev/null || echo unknown)"
 git -C "$root" diff --quiet HEAD 2>/dev/null || commit="$commit+dirty"
@@ -84,7 +93,7 @@ fi
 # row_settings NAME: the method, ratio, weights, seeds and seed range of one row.
 row_settings() {
   local name="$1"
-  METHOD="" WEIGHTS="" DISTILL_ARGS="" ROW_SEEDS="$SEEDS" ROW_RANGE=reporting ROW_EPISODES="$EPISODES"
+  METHOD="" WEIGHTS="" DISTILL_ARGS="" ROW_SEEDS="$SEEDS" ROW_RANGE="$SEED_RANGE" ROW_EPISODES="$EPISODES"
   RATIO="0.$(printf '%02d' "${name##*_}")"
   [ "${name##*_}" = 10 ] && RATIO=0.10
   case "$name" in
@@ -94,6 +103,14 @@ row_settings() {
     random_*) METHOD=random ;;
     topk_*) METHOD=topk WEIGHTS="$INFLUENCE" ;;
     uniform_ncfm_*) METHOD=uniform_ncfm ;;
+    phase_ftncfm_*)
+      # FT-NCFM with the refined weights' mass fixed per episode phase (docs/lab-log.md entry 5).
+      mkdir -p "$out/$name"
+      WEIGHTS="$out/$name/weights.json"
+      fresh "$WEIGHTS" "$refined" || /usr/bin/python3 "$root/scripts/phase_balance.py" "$refined" \
+        refined_weight "$PHASE_BINS" "$WEIGHTS" >"$out/$name/phase_balance.json"
+      METHOD=ftncfm DISTILL_ARGS="--weight-field refined_weight"
+      ;;
     beta_*)
       # The refinement's beta, re-applied to stage 2's deltas; one development seed.
       local beta="${name#beta_}"
@@ -114,7 +131,9 @@ row_settings() {
 central=" ftncfm_5 random_5 topk_5 "
 units=()
 for group in central other; do
-  for seed in $SEEDS 42; do
+  seed_order="$SEEDS"
+  case " $SEEDS " in *" 42 "*) ;; *) seed_order="$SEEDS 42" ;; esac  # the beta sweep's seed
+  for seed in $seed_order; do
     for name in $rows; do
       case "$central" in *" $name "*) [ "$group" = central ] || continue ;;
         *) [ "$group" = other ] || continue ;; esac
@@ -155,6 +174,6 @@ while [ "$running" -gt 0 ]; do
   wait -n || failed=1
   running=$((running - 1))
 done
-report
+[ "${REPORT:-1}" = 0 ] || report
 [ "$failed" = 0 ] || { log "some rows failed (their logs are in $out)"; exit 1; }
-log "done: docs/results/tables.json"
+log "done: $out$([ "${REPORT:-1}" = 0 ] || echo ", docs/results/tables.json")"

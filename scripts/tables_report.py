@@ -62,6 +62,23 @@ def episodes(path):
     return result
 
 
+def outcomes(eps):
+    """Every episode's success in a form small enough to commit: per task a string of 0/1 over
+    the evaluation seeds in order, from `first_eval_seed` on (the evaluator runs seeds
+    base + i for i < episodes per task); seeds that are not contiguous are listed."""
+    per_task = {}
+    for (task, seed), success in eps.items():
+        per_task.setdefault(task, {})[seed] = success
+    first = min(seed for (_, seed) in eps)
+    doc = {"first_eval_seed": first, "by_task": {}}
+    for task, by_seed in sorted(per_task.items()):
+        seeds = sorted(by_seed)
+        doc["by_task"][task] = "".join("1" if by_seed[s] else "0" for s in seeds)
+        if seeds != list(range(first, first + len(seeds))):
+            doc.setdefault("eval_seeds", {})[task] = seeds
+    return doc
+
+
 def spread(values):
     values = list(values)
     return {"mean": statistics.fmean(values), "std": statistics.pstdev(values)} if values else None
@@ -100,7 +117,8 @@ def summarize_row(name, directory, stage_seconds):
         seeds[seed] = {"success": statistics.fmean(rates.values()), "tasks": rates,
                        "families": family_rates(rates), "train_steps": entry.get("train_steps"),
                        "train_seconds": entry.get("train_seconds"),
-                       "stop_reason": entry.get("stop_reason"), "episodes": len(eps)}
+                       "stop_reason": entry.get("stop_reason"), "episodes": len(eps),
+                       "outcomes": outcomes(eps)}
         per_seed_eps[seed] = eps
     if not seeds:
         return None, {}
@@ -136,11 +154,13 @@ def summarize_row(name, directory, stage_seconds):
     return summary, per_seed_eps
 
 
-def comparisons(rows, eps, reference="ftncfm_5"):
+def comparisons(rows, eps, reference="ftncfm_5", others=COMPARED):
+    """The paired t-test over (training seed, task) success rates and McNemar's test over the
+    paired evaluation episodes of `reference` against each of `others`, on their common seeds."""
     tests = {}
     if reference not in rows:
         return tests
-    for other in COMPARED:
+    for other in others:
         if other not in rows:
             continue
         common = sorted(set(rows[reference]["per_seed"]) & set(rows[other]["per_seed"]))

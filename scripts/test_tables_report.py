@@ -78,6 +78,11 @@ def problems():
             found.append(f"ftncfm_5 end to end {ft['end_to_end_seconds']}, expected 1510")
         if rnd["end_to_end_seconds"] != 10 + 100:
             found.append(f"random_5 end to end {rnd['end_to_end_seconds']}, expected 110 (no guide)")
+        # The committed per-episode outcomes: seed 101's second task was a success, then a failure.
+        kept = ft["per_seed"]["101"].get("outcomes", {})
+        if kept.get("first_eval_seed") != 2000000000 or kept.get("by_task", {}).get(TASKS[1]) != "10" \
+                or "eval_seeds" in kept:
+            found.append(f"ftncfm_5 seed 101 outcomes {kept}, expected {TASKS[1]}: '10' from 2000000000")
         test = doc["ttests"].get("random_5")
         if not test or test["pairs"] != 6:
             found.append(f"random_5 comparison {test}, expected 6 pairs")

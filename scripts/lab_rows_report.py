@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""A lab study's coreset rows (scripts/tables.sh with OUT=DIR, usually SEED_RANGE=development)
+summarized the way the tables are (scripts/tables_report.py: every figure recomputed from the
+per-episode JSONL) with the tables' tests of one row against others, into one JSON for
+docs/results/lab/ (docs/lab-log.md cites it).
+Usage: lab_rows_report.py --dir DIR --reference ROW --against ROW[,ROW...] --json OUT
+         --what TEXT [--commit SHA]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from tables_report import comparisons, summarize_row  # noqa: E402
+
+KEPT = ("method", "ratio", "samples", "seed_range", "episodes_per_task", "distill_status",
+        "distill_iterations", "mean", "std", "seeds", "families", "tasks", "train_seconds")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--dir", required=True)
+    parser.add_argument("--reference", required=True)
+    parser.add_argument("--against", required=True)
+    parser.add_argument("--json", required=True)
+    parser.add_argument("--what", required=True)
+    parser.add_argument("--commit")
+    args = parser.parse_args()
+    rows, eps = {}, {}
+    for name in sorted(os.listdir(args.dir)):
+        directory = os.path.join(args.dir, name)
+        if os.path.isdir(directory):
+            summary, per_seed_eps = summarize_row(name, directory, {})
+            if summary:
+                rows[name] = summary
+                eps[name] = per_seed_eps
+    others = tuple(args.against.split(","))
+    tests = comparisons(rows, eps, args.reference, others)
+    commit = args.commit or subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True,
+                                           text=True).stdout.strip()
+    doc = {
+        "what": args.what, "command": " ".join(sys.argv), "commit": commit,
+        "rows": {n: {k: r[k] for k in KEPT if k in r} | {
+            "per_seed": {s: {k: v[k] for k in ("success", "tasks", "train_steps", "stop_reason",
+                                                "episodes")} for s, v in r["per_seed"].items()}}
+                 for n, r in rows.items()},
+        "tests": tests,
+    }
+    with open(args.json + ".tmp", "w") as f:
+        json.dump(doc, f, indent=1, sort_keys=True)
+        f.write("\n")
+    os.replace(args.json + ".tmp", args.json)
+    print(json.dumps({"rows": {n: [round(v, 3) for v in r["seeds"].values()] for n, r in rows.items()},
+                      "tests": {n: {"t": round(t["t"], 2), "p": round(t["p"], 4),
+                                    "mcnemar": [t["mcnemar"].get("b"), t["mcnemar"].get("c"),
+                                                round(t["mcnemar"]["p"], 4)]}
+                                for n, t in tests.items()}}))
+
+
+if __name__ == "__main__":
+    main()
