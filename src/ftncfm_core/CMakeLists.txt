@@ -29,7 +29,8 @@ add_library(ftncfm_core
   src/shard_scheduler.cpp
   src/blob_cache.cpp
   src/subprocess.cpp
-  src/job_files.cpp)
+  src/job_files.cpp
+  src/line_journal.cpp)
 target_include_directories(ftncfm_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -43,7 +44,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 
 if(CATKIN_ENABLE_TESTING)
   foreach(test_name test_sample test_dataset_cache test_checksum test_image_resize
-      test_shard_scheduler test_subprocess)
+      test_shard_scheduler test_subprocess test_line_journal)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_include_directories(${test_name} PRIVATE test_support/include)
     target_link_libraries(${test_name} ftncfm_core gtest_main)

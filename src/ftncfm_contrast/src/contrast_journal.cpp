@@ -1,10 +1,5 @@
 #include "ftncfm_contrast/contrast_journal.h"
 
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
 
 namespace ftncfm::contrast {
@@ -20,10 +15,10 @@ json toJson(const JournalEntry& e) {
                         {"valid", a.valid},
                         {"reason", a.reason}});
   }
-  return {{"record", e.record},          {"kind", e.kind},
-          {"templates", e.templates},    {"description", e.description},
-          {"score_i", e.score_i},        {"score_contrast", e.score_contrast},
-          {"attempts", attempts},        {"counterexamples", e.counterexamples}};
+  return {{"record", e.record},       {"kind", e.kind},
+          {"templates", e.templates}, {"description", e.description},
+          {"score_i", e.score_i},     {"score_contrast", e.score_contrast},
+          {"attempts", attempts},     {"counterexamples", e.counterexamples}};
 }
 
 JournalEntry entryFromJson(const json& j) {
@@ -43,59 +38,24 @@ JournalEntry entryFromJson(const json& j) {
 
 }  // namespace
 
-ContrastJournal::ContrastJournal(const std::string& path, const std::string& key) : path_(path) {
-  if (path_.empty()) return;
-  bool keep = false;
-  {
-    std::ifstream in(path_);
-    std::string line;
-    if (in && std::getline(in, line)) {
-      try {
-        keep = json::parse(line).at("key").get<std::string>() == key;
-      } catch (const json::exception&) {
-        keep = false;
-      }
-    }
-    while (keep && std::getline(in, line)) {
-      try {
-        const JournalEntry e = entryFromJson(json::parse(line));
-        entries_[e.record] = e;
-      } catch (const json::exception&) {
-        break;  // a line cut short by a kill: everything before it is whole
-      }
-    }
-  }
-  namespace fs = std::filesystem;
-  const fs::path p(path_);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path());
-  // Rewrite the whole entries (dropping a torn last line), then append from here on.
-  out_.open(path_, std::ios::trunc);
-  if (!out_) {
-    throw std::runtime_error("cannot write the stage-2 journal " + path_ + ": " +
-                             std::strerror(errno));
-  }
-  out_ << json{{"key", key}}.dump() << "\n";
-  for (const auto& [record, e] : entries_) out_ << toJson(e).dump() << "\n";
-  out_.flush();
-}
+ContrastJournal::ContrastJournal(const std::string& path, const std::string& key)
+    : journal_("stage-2 journal", path, json{{"key", key}}.dump(), [this](const std::string& line) {
+        try {
+          const JournalEntry e = entryFromJson(json::parse(line));
+          entries_[e.record] = e;
+          return true;
+        } catch (const json::exception&) {
+          return false;  // everything before it is whole
+        }
+      }) {}
 
 const JournalEntry* ContrastJournal::find(uint32_t record) const {
   const auto it = entries_.find(record);
   return it == entries_.end() ? nullptr : &it->second;
 }
 
-void ContrastJournal::append(const JournalEntry& entry) {
-  if (path_.empty()) return;
-  out_ << toJson(entry).dump() << "\n";
-  out_.flush();
-  if (!out_) throw std::runtime_error("cannot write the stage-2 journal " + path_);
-}
+void ContrastJournal::append(const JournalEntry& entry) { journal_.append(toJson(entry).dump()); }
 
-void ContrastJournal::remove() {
-  if (path_.empty()) return;
-  out_.close();
-  std::error_code ec;
-  std::filesystem::remove(path_, ec);
-}
+void ContrastJournal::remove() { journal_.remove(); }
 
 }  // namespace ftncfm::contrast

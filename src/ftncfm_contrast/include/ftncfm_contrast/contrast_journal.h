@@ -7,12 +7,12 @@
 #pragma once
 
 #include <cstdint>
-#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "ftncfm_contrast/counterexample_generator.h"
+#include "ftncfm_core/line_journal.h"
 
 namespace ftncfm::contrast {
 
@@ -40,12 +40,11 @@ class ContrastJournal {
   void append(const JournalEntry& entry);
   // Deletes the file (after the complete output is written).
   void remove();
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return journal_.path(); }
 
  private:
-  std::string path_;
   std::map<uint32_t, JournalEntry> entries_;
-  std::ofstream out_;
+  LineJournal journal_;
 };
 
 }  // namespace ftncfm::contrast
