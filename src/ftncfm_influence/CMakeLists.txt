@@ -31,6 +31,7 @@ add_library(ftncfm_influence
   src/influence_engine.cpp
   src/influence_results.cpp
   src/influence_job.cpp
+  src/influence_journal.cpp
   src/influence_options.cpp)
 target_include_directories(ftncfm_influence PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -3,6 +3,7 @@
 #include <ftncfm_msgs/InfluenceRecordArray.h>
 
 #include <ftncfm_msgs/InfluenceSummary.h>
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_influence/influence_options.h"
 #include "ftncfm_influence/record_conversions.h"
 
@@ -105,6 +106,10 @@ ftncfm_msgs::ScoreInfluenceResult InfluenceCoordinator::run(
   const double start = monotonicSeconds();
   const std::string output_path =
       goal.output_path.empty() ? defaultOutputPath(goal.dataset_path) : goal.output_path;
+  // Before loading and solving s_val, not after the whole scoring (issue 15).
+  requireInputFile("dataset_path", goal.dataset_path);
+  requireInputFile("model_path", goal.model_path);
+  requireWritableFile("output_path", output_path);
   auto job = std::make_shared<InfluenceScoringJob>(jobParams(goal), progress, cancel);
   {
     std::lock_guard<std::mutex> lock(mutex_);

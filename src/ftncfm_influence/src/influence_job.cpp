@@ -7,6 +7,7 @@
 
 #include "ftncfm_core/blob_cache.h"
 #include "ftncfm_influence/elite_selection.h"
+#include "ftncfm_influence/influence_journal.h"
 
 namespace ftncfm::influence {
 void InfluenceJobParams::validate() const {
@@ -168,10 +169,17 @@ std::vector<double> InfluenceScoringJob::scoreShard(
 }
 
 void InfluenceScoringJob::scoreAllLocally(const std::string& worker, const CancelToken& cancel,
-                                          const ProgressSink& progress) {
+                                          const ProgressSink& progress, InfluenceJournal* journal) {
   const auto check = [&cancel](size_t, size_t) { cancel.throwIfCancelled(); };
   for (auto shard = scheduler_.assign(worker, 0.0); shard; shard = scheduler_.assign(worker, 0.0)) {
-    acceptResult(*shard, scoreShard(*shard, check), worker);
+    const std::vector<double>* journalled = journal ? journal->find(*shard) : nullptr;
+    if (journalled) {
+      acceptResult(*shard, *journalled, worker);
+    } else {
+      const std::vector<double> scores = scoreShard(*shard, check);
+      if (journal) journal->append(*shard, scores);
+      acceptResult(*shard, scores, worker);
+    }
     if (progress) {
       Progress p;
       p.stage = "scoring";

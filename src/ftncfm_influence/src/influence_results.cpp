@@ -1,11 +1,10 @@
 #include "ftncfm_influence/influence_results.h"
 
-#include <unistd.h>
-
-#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "ftncfm_core/job_files.h"
 
 namespace ftncfm::influence {
 namespace {
@@ -116,40 +115,28 @@ void writeInfluenceResults(const InfluenceResults& r, const std::string& path) {
                       {"scored_by", s.scored_by}});
   }
   json doc = {{"format", "ftncfm_influence_results"},
-                    {"version", 1},
-                    {"dataset_id", r.dataset_id},
-                    {"model_id", r.model_id},
-                    {"dataset_path", r.dataset_path},
-                    {"model_path", r.model_path},
-                    {"chunk_size", r.chunk_size},
-                    {"scoring_method", r.scoring_method},
-                    {"batch_tasks", r.batch_tasks},
-                    {"chunks_per_shard", r.chunks_per_shard},
-                    {"elite_fraction", r.elite_fraction},
-                    {"lissa", toJson(r.lissa)},
-                    {"seconds", r.seconds},
-                    {"tasks", tasks},
-                    {"shards", shards},
-                    {"records", records}};
+              {"version", 1},
+              {"dataset_id", r.dataset_id},
+              {"model_id", r.model_id},
+              {"dataset_path", r.dataset_path},
+              {"model_path", r.model_path},
+              {"chunk_size", r.chunk_size},
+              {"scoring_method", r.scoring_method},
+              {"batch_tasks", r.batch_tasks},
+              {"chunks_per_shard", r.chunks_per_shard},
+              {"elite_fraction", r.elite_fraction},
+              {"lissa", toJson(r.lissa)},
+              {"seconds", r.seconds},
+              {"tasks", tasks},
+              {"shards", shards},
+              {"records", records}};
   if (r.contrast.refined) doc["contrast"] = toJson(r.contrast);
 
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const fs::path tmp = target.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp);
-    // nlohmann writes doubles in shortest round-trip form: a score read back is the same double.
-    out << doc.dump(1);
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      throw std::runtime_error("cannot write influence results to " + tmp.string());
-    }
-  }
-  fs::rename(tmp, target);
+  // nlohmann writes doubles in shortest round-trip form: a score read back is the same double.
+  writeFileAtomically(path, doc.dump(1));
 }
+
+std::string lissaParamsText(const LissaParams& lissa) { return toJson(lissa).dump(); }
 
 InfluenceResults readInfluenceResults(const std::string& path) {
   std::ifstream in(path);

@@ -1,7 +1,9 @@
 // A worker crashing in the middle of its shard, a cancelled goal and a bad goal.
 #include <ftncfm_msgs/PipelineStatus.h>
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <fstream>
 #include <mutex>
 #include <set>
 
@@ -108,6 +110,36 @@ TEST_F(InfluenceFaults, UnknownTaskAbortsWithItsName) {
   EXPECT_EQ(client_.run(goal, 90.0), actionlib::SimpleClientGoalState::ABORTED);
   EXPECT_NE(client_.result()->error.find("no_such_task"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ + "/bad/influence.json"));
+}
+
+// Issue 15: an output path that cannot be written aborts the goal at once, naming it, before the
+// files are loaded and s_val is solved (it failed after the whole scoring); a missing input too.
+TEST_F(InfluenceFaults, AnOutputThatCannotBeWrittenAbortsTheGoalBeforeLoading) {
+  std::ofstream(dir_ + "/a_file") << "x";
+  ASSERT_EQ(::mkfifo((dir_ + "/a_fifo").c_str(), 0644), 0);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {dir_ + "/a_file/influence.json", "output_path '" + dir_ +
+                                            "/a_file/influence.json' cannot be written (" + dir_ +
+                                            "/a_file is not a folder)"},
+      {dir_, "output_path '" + dir_ + "' cannot be written (it is a folder)"},
+      // A FIFO for /dev/full (not a regular file), which a broken check would replace.
+      {dir_ + "/a_fifo",
+       "output_path '" + dir_ + "/a_fifo' cannot be written (not a regular file)"},
+  };
+  for (const auto& [output, reason] : bad) {
+    SCOPED_TRACE(output);
+    EXPECT_EQ(client_.run(test::tinyGoal(files_, output), 60.0),
+              actionlib::SimpleClientGoalState::ABORTED);
+    EXPECT_NE(client_.result()->error.find(reason), std::string::npos) << client_.result()->error;
+    for (const auto& f : client_.feedback()) EXPECT_NE(f.progress.stage, "load");
+  }
+  auto missing = test::tinyGoal(files_, dir_ + "/missing/influence.json");
+  missing.model_path = dir_ + "/no_such.ckpt";
+  EXPECT_EQ(client_.run(missing, 60.0), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_NE(client_.result()->error.find("model_path '" + dir_ +
+                                         "/no_such.ckpt' does not exist or is not a file"),
+            std::string::npos)
+      << client_.result()->error;
 }
 
 }  // namespace

@@ -19,6 +19,8 @@
 
 namespace ftncfm::influence {
 
+class InfluenceJournal;
+
 struct InfluenceJobParams {
   std::string dataset_path;
   std::string model_path;
@@ -84,9 +86,11 @@ class InfluenceScoringJob {
   // In-process scoring of one shard, and of all open shards under the name `worker`.
   std::vector<double> scoreShard(uint32_t shard,
                                  const InfluenceEngine::ChunkCallback& after_chunk = {}) const;
-  // `progress` (stage "scoring", done / total = samples) after every shard.
+  // `progress` (stage "scoring", done / total = samples) after every shard. With a journal, a
+  // shard it holds is taken from it and every shard scored here is appended to it before it
+  // counts as done.
   void scoreAllLocally(const std::string& worker, const CancelToken& cancel,
-                       const ProgressSink& progress = {});
+                       const ProgressSink& progress = {}, InfluenceJournal* journal = nullptr);
 
   bool complete() const { return scheduler_.done(); }
   // Records with elites per task, the shard log and the diagnostics; throws std::logic_error if a

@@ -21,8 +21,8 @@ struct InfluenceRow {
   double base_score = 0.0;
   bool elite = false;
   double score_i = 0.0;
-  double score_contrast = 0.0;  // the mean over the elite's counterexamples
-  double delta = 0.0;           // (score_i - score_contrast) / sigma
+  double score_contrast = 0.0;          // the mean over the elite's counterexamples
+  double delta = 0.0;                   // (score_i - score_contrast) / sigma
   std::string counterexample_template;  // "" when not refined; "language:<group>" for a swap
   std::string counterexample_description;
   double refined_weight = 0.0;
@@ -75,9 +75,13 @@ struct InfluenceResults {
   ContrastSummary contrast;
 };
 
-// Writes atomically (temporary file beside `path`, then rename): a failure or a crash leaves no
-// file at `path`. Creates missing parent directories.
+// Writes atomically (ftncfm_core's writeFileAtomically: a temporary beside `path`, fsync, rename):
+// a failure or a crash leaves the previous file at `path` as it was (or none), never a part.
+// Creates missing parent directories. Throws std::runtime_error "cannot write '<path>': <reason>"
+// (a full disk, a file-size limit).
 void writeInfluenceResults(const InfluenceResults& results, const std::string& path);
+// The LiSSA settings as the results file records them (a JSON object's text).
+std::string lissaParamsText(const LissaParams& lissa);
 // Throws std::runtime_error naming the file and the missing field.
 InfluenceResults readInfluenceResults(const std::string& path);
 

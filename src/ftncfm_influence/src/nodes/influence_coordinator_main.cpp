@@ -1,10 +1,12 @@
 // Influence coordinator node: see influence_coordinator.h and config/influence_coordinator.yaml.
 #include <ros/ros.h>
 
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_influence/influence_coordinator.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "influence_coordinator");
+  ftncfm::reportFileSizeLimitAsError();  // a file-size limit is an error naming the file
   ros::NodeHandle private_nh("~");
   try {
     ftncfm::influence::InfluenceCoordinator coordinator(

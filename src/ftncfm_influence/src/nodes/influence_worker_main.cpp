@@ -1,10 +1,12 @@
 // Influence worker node: see influence_worker.h and config/influence_worker.yaml.
 #include <ros/ros.h>
 
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_influence/influence_worker.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "influence_worker");
+  ftncfm::reportFileSizeLimitAsError();  // a file-size limit is an error naming the file
   ros::NodeHandle private_nh("~");
   try {
     ftncfm::influence::InfluenceWorker worker(

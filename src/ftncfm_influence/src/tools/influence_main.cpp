@@ -1,10 +1,12 @@
 // ftncfm_influence: stage 1 in one process, for scripts (the coordinator and workers do the same
 // over ROS). Writes the influence results file (docs/influence.md, "Results file").
 //   ftncfm_influence --data CACHE --model GUIDE --out RESULTS.json [options]
-// Exit 0 on success, 2 on bad arguments (before any work), 1 when the work fails.
+// Exit 0 on success, 2 on bad arguments (before any work), 1 when the work fails. A run killed
+// while scoring resumes from RESULTS.json.journal when the same command is run again.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -13,7 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/job_files.h"
+#include "ftncfm_core/text_numbers.h"
 #include "ftncfm_influence/influence_job.h"
+#include "ftncfm_influence/influence_journal.h"
 #include "ftncfm_influence/influence_options.h"
 #include "ftncfm_influence/influence_results.h"
 #include "ftncfm_models/policy_model.h"
@@ -22,7 +27,8 @@ namespace {
 
 using ftncfm::influence::InfluenceJobParams;
 
-constexpr char kUsage[] = R"(usage: ftncfm_influence --data CACHE --model GUIDE --out RESULTS.json [options]
+constexpr char kUsage[] =
+    R"(usage: ftncfm_influence --data CACHE --model GUIDE --out RESULTS.json [options]
 
 Stage 1 (docs/influence.md): s_val = (H + d s I)^-1 g_val per task by LiSSA on the task's
 validation samples, then Score_base = g_i^T s_val for every training sample and the elites per
@@ -37,6 +43,10 @@ prefix dropped and '-' for '_':
   --central-difference-step X step relative to the parameter scale (default 1e-4)
   --threads N            torch threads (default 1)
   --help                 this text; nothing is done
+Each scored shard is appended to RESULTS.json.journal; a run killed while scoring, started again
+with the same command, solves s_val again and scores only the shards the journal lacks (the
+results are the same); the journal is deleted once RESULTS.json is written.
+  --die-after-shards N   fault injection for tests: SIGKILL itself after scoring N shards
 )";
 
 [[noreturn]] void usageError(const std::string& message) {
@@ -60,6 +70,7 @@ int main(int argc, char** argv) {
   InfluenceJobParams params;
   std::string out_path;
   int threads = 1;
+  int die_after_shards = 0;
   const auto& names = ftncfm::influence::influenceOptionNames();
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -79,9 +90,16 @@ int main(int argc, char** argv) {
       params.model_path = value;
     } else if (arg == "--out") {
       out_path = value;
-    } else if (arg == "--threads") {
-      threads = std::atoi(value.c_str());
-      if (threads <= 0) usageError("--threads must be a positive integer, got '" + value + "'");
+    } else if (arg == "--threads" || arg == "--die-after-shards") {
+      long long number = 0;
+      try {
+        number = ftncfm::parseInteger(value);
+      } catch (const std::invalid_argument&) {
+      }
+      if (number <= 0 || number > 1 << 20) {
+        usageError(arg + " must be a positive integer, got '" + value + "'");
+      }
+      (arg == "--threads" ? threads : die_after_shards) = static_cast<int>(number);
     } else {
       std::string name = arg.substr(2);
       std::replace(name.begin(), name.end(), '-', '_');
@@ -99,11 +117,18 @@ int main(int argc, char** argv) {
     }
   }
   if (out_path.empty()) usageError("--out is required");
+  const std::string journal_path = ftncfm::influence::influenceJournalPath(out_path);
   try {
     params.validate();
+    // Before the work, not after it (issue 15).
+    ftncfm::requireInputFile("--data", params.dataset_path);
+    ftncfm::requireInputFile("--model", params.model_path);
+    ftncfm::requireWritableFile("--out", out_path);
+    ftncfm::requireWritableFile("--out's journal", journal_path);
   } catch (const std::invalid_argument& error) {
     usageError(error.what());
   }
+  ftncfm::reportFileSizeLimitAsError();
 
   try {
     ftncfm::models::setTorchThreads(threads);
@@ -126,13 +151,30 @@ int main(int argc, char** argv) {
     const ftncfm::CancelToken never;
     ftncfm::influence::InfluenceScoringJob job(params, progress, never);
     s_val_seconds = seconds();
-    job.scoreAllLocally("ftncfm_influence", never, progress);
+    ftncfm::influence::InfluenceJournal journal(journal_path, job, threads);
+    if (journal.replacedOther()) {
+      std::fprintf(stderr, "[influence] %s was written for other inputs or settings: replaced\n",
+                   journal_path.c_str());
+    }
+    if (journal.restored() > 0) {
+      std::fprintf(stderr, "[influence] resuming: %zu of %zu shards from %s\n", journal.restored(),
+                   job.shards().size(), journal_path.c_str());
+    }
+    const ftncfm::ProgressSink scoring = [&](const ftncfm::Progress& p) {
+      progress(p);
+      if (die_after_shards > 0 && journal.appended() >= static_cast<size_t>(die_after_shards)) {
+        std::raise(SIGKILL);
+      }
+    };
+    job.scoreAllLocally("ftncfm_influence", never, scoring, &journal);
     const auto results = job.results(seconds());
     ftncfm::influence::writeInfluenceResults(results, out_path);
-    std::printf("ftncfm_influence: %zu samples of %zu tasks scored in %.1f s (s_val %.1f s), "
-                "data set %s -> %s\n",
-                results.records.size(), results.tasks.size(), results.seconds, s_val_seconds,
-                results.dataset_id.c_str(), out_path.c_str());
+    journal.remove();
+    std::printf(
+        "ftncfm_influence: %zu samples of %zu tasks scored in %.1f s (s_val %.1f s), "
+        "data set %s -> %s\n",
+        results.records.size(), results.tasks.size(), results.seconds, s_val_seconds,
+        results.dataset_id.c_str(), out_path.c_str());
   } catch (const std::exception& error) {
     std::fprintf(stderr, "ftncfm_influence: %s\n", error.what());
     return 1;
