@@ -1,6 +1,7 @@
 #include "ftncfm_core/dataset_cache.h"
 
 #include "ftncfm_core/checksum.h"
+#include "ftncfm_core/job_files.h"
 
 #include <unistd.h>
 
@@ -346,6 +347,7 @@ std::string saveDatasetCache(const Dataset& dataset, const std::string& path) {
   std::error_code ec;
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
   if (ec) throw cacheError(path, "cannot create its directory: " + ec.message());
+  removeStaleTemporaries(path, ".tmp.");  // a killed save's partial file
   const std::string temp = path + ".tmp." + std::to_string(::getpid());
   try {
     std::vector<char> buffer(kIoBufferBytes);  // declared first: must outlive the FILE

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -193,6 +194,25 @@ TEST_F(DatasetCacheTest, FailedWriteLeavesNothingBehind) {
   Dataset bad_index = makeDataset();
   bad_index.train_indices.push_back(99);
   EXPECT_THROW(saveDatasetCache(bad_index, path_), std::runtime_error);
+}
+
+// Issue 15: a save killed before its rename (SIGKILL during the write) leaves <path>.tmp.<pid>;
+// the next save removes it once that process is gone, and keeps a live writer's and other files.
+TEST_F(DatasetCacheTest, ASaveRemovesThePartialFileOfAKilledOne) {
+  fs::create_directories(dir_ / "sub");
+  const pid_t gone = ::fork();
+  if (gone == 0) ::_exit(0);
+  ASSERT_GT(gone, 0);
+  ::waitpid(gone, nullptr, 0);  // reaped: no process has this pid now
+  const std::string stale = path_ + ".tmp." + std::to_string(gone);
+  const std::string live = path_ + ".tmp." + std::to_string(::getppid());
+  const std::string other = path_ + ".tmp.notapid";
+  for (const auto& file : {stale, live, other}) std::ofstream(file) << "partial";
+  saveDatasetCache(makeDataset(), path_);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other));
+  EXPECT_EQ(loadDatasetCache(path_).samples.size(), 6u);
 }
 
 }  // namespace

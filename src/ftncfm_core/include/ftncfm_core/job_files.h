@@ -26,6 +26,12 @@ void requireWritableFolder(const std::string& what, const std::string& path);
 // disk, a file-size limit); the temporary is removed and a previous file at path is untouched.
 void writeFileAtomically(const std::string& path, const std::string& bytes);
 
+// Deletes the temporaries "<path><marker><pid>" (pid: digits only) that writers killed before
+// their rename (SIGKILL, a crash) left beside `path`, where no process `pid` runs here any more,
+// so a killed run's partial file does not stay for good. A writer on another machine sharing the
+// folder is not seen: its temporary would go too (the job's output folders are per machine).
+void removeStaleTemporaries(const std::string& path, const std::string& marker);
+
 // Ignores SIGXFSZ for the whole process (idempotent), so a write past the file-size limit
 // (RLIMIT_FSIZE, `ulimit -f`) fails with EFBIG and the writer reports it naming the file, instead
 // of the signal killing the process without a word.
