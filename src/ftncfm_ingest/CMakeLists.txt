@@ -88,6 +88,13 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_decode_fuzz PRIVATE
                              FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz_corpus")
 
+  # The command's faults (unwritable output, a file-size limit, SIGKILL midway and again) and
+  # ingest_node's job refusing an unwritable cache_path.
+  catkin_add_gtest(test_ingest_cli test/test_ingest_cli.cpp)
+  target_link_libraries(test_ingest_cli ftncfm_ingest_ros gtest_main)
+  target_compile_definitions(test_ingest_cli PRIVATE INGEST_CLI="$<TARGET_FILE:ftncfm_ingest_cli>")
+  add_dependencies(test_ingest_cli ftncfm_ingest_cli)
+
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_ingest_defaults test/ingest_defaults.test test/test_ingest_defaults.cpp)
   target_link_libraries(test_ingest_defaults ftncfm_ingest_ros)

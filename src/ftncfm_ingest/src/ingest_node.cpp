@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_ingest/bag_paths.h"
 #include "ftncfm_ingest/live_recorder.h"
 #include "ftncfm_ros/job_action_server.h"
@@ -20,6 +21,7 @@ CacheWritten ingestToCache(IngestParams params, const std::string& cache_path,
                            const std::function<void(const Progress&, const std::string&)>& report,
                            const CancelToken& cancel) {
   if (cache_path.empty()) throw std::invalid_argument("ingest: no cache path given");
+  requireWritableFile("cache_path", cache_path);  // before the bags are read, not after
   params.bag_paths = expandBagPaths(params.bag_paths);
   auto last_log = std::chrono::steady_clock::now() - std::chrono::seconds(10);
   EtaEstimator eta;
@@ -31,8 +33,8 @@ CacheWritten ingestToCache(IngestParams params, const std::string& cache_path,
     progress.eta_seconds = eta.etaSeconds(p.bytes_done, p.bytes_total);
     char text[256];
     std::snprintf(text, sizeof(text), "bag %zu/%zu, %zu episodes, %zu samples, %.1f/%.1f MB",
-                  p.bags_done + (p.bags_done < p.bags_total ? 1 : 0), p.bags_total,
-                  p.episodes_done, p.samples, p.bytes_done / 1e6, p.bytes_total / 1e6);
+                  p.bags_done + (p.bags_done < p.bags_total ? 1 : 0), p.bags_total, p.episodes_done,
+                  p.samples, p.bytes_done / 1e6, p.bytes_total / 1e6);
     report(progress, text);
     const auto now = std::chrono::steady_clock::now();
     if (now - last_log > std::chrono::seconds(2)) {
@@ -74,6 +76,7 @@ int IngestNode::runOnce() {
     try {
       IngestParams params;
       params.loadFromROS(nh_);
+      requireWritableFile("cache_path", cache_path);  // before a live recording too
       // ~mode live: the data arrives on topics; record it first, then ingest that bag as a file.
       if (liveMode(nh_)) params.bag_paths = {recordLiveBag(nh_, params, status, cancel)};
       const CacheWritten written = ingestToCache(

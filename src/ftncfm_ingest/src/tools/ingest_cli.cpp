@@ -1,12 +1,16 @@
 // ftncfm_ingest: the ingest library for scripts, without a ROS master.
 //   ftncfm_ingest -o data/dataset.ftds [--NAME VALUE]... BAG...
-// NAME is any parameter of config/ingest.yaml; lists are comma-separated.
+// NAME is any parameter of config/ingest.yaml; lists are comma-separated. Exit 0 on success, 2 on
+// a wrong command line or an output that cannot be written (before any bag is read), 1 when the
+// ingest or the write fails. A killed run writes nothing (the cache is renamed into place whole):
+// run it again.
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <string>
 
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_ingest/ingest.h"
 
 namespace {
@@ -45,6 +49,13 @@ int main(int argc, char** argv) {
       usage();
       return 2;
     }
+    try {
+      ftncfm::requireWritableFile("-o", output);  // before reading the bags, not after
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "ftncfm_ingest: " << e.what() << "\n";
+      return 2;
+    }
+    ftncfm::reportFileSizeLimitAsError();
     const auto result =
         ftncfm::ingest::ingestBags(params, [](const ftncfm::ingest::IngestProgress& p) {
           std::fprintf(stderr, "\r[ingest] bag %zu/%zu  %zu episodes  %zu samples  %.1f/%.1f MB ",

@@ -1,0 +1,190 @@
+// The ftncfm_ingest command's faults (issue 15 item 6): an output that cannot be written, a full
+// disk over a previous cache, a run killed midway and the same command again; and ingest_node's
+// job (ingestToCache) refusing an unwritable cache_path before the bags.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ftncfm_core/test_support/temp_dir.h"
+#include "ftncfm_ingest/ingest_node.h"
+#include "ftncfm_ingest/synthetic_bag.h"
+
+namespace ftncfm::ingest {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string bytesOf(const std::string& path) {
+  std::stringstream text;
+  text << std::ifstream(path, std::ios::binary).rdbuf();
+  return text.str();
+}
+
+class IngestCliTest : public ::testing::Test {
+ protected:
+  // Enough one-episode bags that the progress lines (about 150 bytes a bag) overfill a pipe of
+  // one page: a run whose stderr nobody reads stops in the middle of the bags.
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir("ingest_cli");
+    for (uint32_t k = 0; k < 80; ++k) {
+      bags_.push_back(dir_->file("bags/episode" + std::to_string(k) + ".bag"));
+      fs::create_directories(dir_->file("bags"));
+      SyntheticBagWriter writer(bags_.back());
+      SyntheticEpisode episode;
+      episode.index = k;
+      episode.steps = 4;
+      episode.width = episode.height = 16;
+      episode.markers = true;
+      writer.write(episode);
+      writer.close();
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static std::vector<std::string> arguments(const std::string& output) {
+    std::vector<std::string> args = {INGEST_CLI, "-o", output};
+    args.insert(args.end(), bags_.begin(), bags_.end());
+    return args;
+  }
+
+  // Exit status (128 + N for signal N) and output; `prefix` goes before the command.
+  static std::pair<int, std::string> run(const std::string& output, const std::string& extra = "",
+                                         const std::string& prefix = "") {
+    std::string command = prefix;
+    for (const auto& a : arguments(output)) command += a + " ";
+    const std::string log = dir_->file("cli.log");
+    command += extra + " > " + log + " 2>&1";
+    const int raw = std::system(command.c_str());
+    const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+    return {status, bytesOf(log)};
+  }
+
+  static test::TempDir* dir_;
+  static std::vector<std::string> bags_;
+};
+test::TempDir* IngestCliTest::dir_ = nullptr;
+std::vector<std::string> IngestCliTest::bags_;
+
+// Refused at start, exit 2, before any bag is read (they failed after the whole ingest, and a
+// FIFO, standing in for /dev/full, was replaced by the cache: exit 0).
+TEST_F(IngestCliTest, AnOutputThatCannotBeWrittenIsRefusedBeforeReadingABag) {
+  std::ofstream(dir_->file("a_file")) << "x";
+  ASSERT_EQ(::mkfifo(dir_->file("a_fifo").c_str(), 0644), 0);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {dir_->file("a_file/c.ftds"), "-o '" + dir_->file("a_file/c.ftds") + "' cannot be written (" +
+                                        dir_->file("a_file") + " is not a folder)"},
+      {dir_->file("bags"), "-o '" + dir_->file("bags") + "' cannot be written (it is a folder)"},
+      {dir_->file("a_fifo"),
+       "-o '" + dir_->file("a_fifo") + "' cannot be written (not a regular file)"},
+  };
+  for (const auto& [output, reason] : bad) {
+    SCOPED_TRACE(output);
+    const auto [status, text] = run(output);
+    EXPECT_EQ(status, 2) << text;
+    EXPECT_NE(text.find("ftncfm_ingest: " + reason), std::string::npos) << text;
+    EXPECT_EQ(text.find("[ingest] bag"), std::string::npos) << text;
+  }
+  EXPECT_EQ(fs::status(dir_->file("a_fifo")).type(), fs::file_type::fifo);
+}
+
+// Past the file-size limit (SIGXFSZ ignored: it killed the run without a word, a partial
+// temporary left): the error names the cache, exit 1, the previous cache byte for byte as it was.
+TEST_F(IngestCliTest, AFullDiskLeavesThePreviousCacheWhole) {
+  const std::string cache = dir_->file("full/data.ftds");
+  ASSERT_EQ(run(cache).first, 0);
+  const std::string previous = bytesOf(cache);
+  const auto [status, text] =
+      run(cache, "--seed 5", "prlimit --fsize=" + std::to_string(previous.size() / 2) + " ");
+  EXPECT_EQ(status, 1) << text;
+  EXPECT_NE(text.find("ftncfm_ingest: data set cache '" + cache +
+                      "': cannot write: write failed: "
+                      "File too large"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(bytesOf(cache), previous);
+  for (const auto& entry : fs::directory_iterator(dir_->file("full"))) {
+    EXPECT_EQ(entry.path().filename().string(), "data.ftds");
+  }
+}
+
+// SIGKILL in the middle of the bags: nothing is written; the same command again gives the cache
+// of an uninterrupted run byte for byte (the ingest starts over: it has no resume).
+TEST_F(IngestCliTest, KilledMidIngestTheSameCommandGivesTheSameCache) {
+  const std::string whole = dir_->file("whole/data.ftds");
+  ASSERT_EQ(run(whole).first, 0);
+  const std::string cache = dir_->file("killed/data.ftds");
+
+  int pipe_fds[2];
+  ASSERT_EQ(::pipe(pipe_fds), 0);
+  ASSERT_GT(::fcntl(pipe_fds[0], F_SETPIPE_SZ, 4096), 0);
+  std::vector<std::string> args = arguments(cache);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::dup2(pipe_fds[1], STDERR_FILENO);
+    ::dup2(pipe_fds[1], STDOUT_FILENO);
+    ::close(pipe_fds[0]);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ASSERT_GT(child, 0);
+  ::close(pipe_fds[1]);
+  // The pipe fills while the bags are read; a full pipe holds the child mid-ingest.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  int queued = 0;
+  while (::ioctl(pipe_fds[0], FIONREAD, &queued) == 0 && queued < 4096 - 256 &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_GE(queued, 4096 - 256) << "the ingest printed too little to stop it midway";
+  ::kill(child, SIGKILL);
+  int raw = 0;
+  ASSERT_EQ(::waitpid(child, &raw, 0), child);
+  ::close(pipe_fds[0]);
+  ASSERT_TRUE(WIFSIGNALED(raw) && WTERMSIG(raw) == SIGKILL);
+  EXPECT_FALSE(fs::exists(cache));
+  if (fs::exists(dir_->file("killed"))) {
+    EXPECT_TRUE(fs::is_empty(dir_->file("killed")));
+  }
+
+  const auto [status, text] = run(cache);
+  ASSERT_EQ(status, 0) << text;
+  EXPECT_EQ(bytesOf(cache), bytesOf(whole));
+}
+
+// The node's goals and its run-once mode go through ingestToCache: a cache_path that cannot be
+// written is refused naming it before any bag is opened (here the bags do not even exist).
+TEST(IngestNodeJob, AnUnwritableCachePathIsRefusedBeforeTheBags) {
+  test::TempDir dir("ingest_node_job");
+  std::ofstream(dir.file("a_file")) << "x";
+  IngestParams params;
+  params.bag_paths = {dir.file("no_such.bag")};
+  try {
+    ingestToCache(
+        params, dir.file("a_file/data.ftds"), [](const Progress&, const std::string&) {},
+        CancelToken());
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_EQ(std::string(error.what()), "cache_path '" + dir.file("a_file/data.ftds") +
+                                             "' cannot be written (" + dir.file("a_file") +
+                                             " is not a folder)");
+  }
+}
+
+}  // namespace
+}  // namespace ftncfm::ingest
