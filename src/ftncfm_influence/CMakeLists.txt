@@ -91,7 +91,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/influence_nodes.test ARGS workers:=3 DEPENDENCIES test_influence_nodes)
   add_rostest_gtest(test_influence_faults test/influence_faults.test
     test/test_influence_faults.cpp)
-  foreach(ros_test test_influence_nodes test_influence_faults)
+  # The ROS master restarted mid-job: the test runs its own master, coordinator and worker.
+  catkin_add_gtest(test_influence_master_restart test/test_influence_master_restart.cpp)
+  target_compile_definitions(test_influence_master_restart PRIVATE
+    COORDINATOR_BIN="$<TARGET_FILE:influence_coordinator>" WORKER_BIN="$<TARGET_FILE:influence_worker>")
+  foreach(ros_test test_influence_nodes test_influence_faults test_influence_master_restart)
     target_link_libraries(${ros_test} ftncfm_influence ${catkin_LIBRARIES})
     add_dependencies(${ros_test} ${catkin_EXPORTED_TARGETS} influence_coordinator influence_worker)
   endforeach()

@@ -17,7 +17,7 @@ catkin_package(
     diagnostic_msgs)
 
 add_library(ftncfm_ros src/conversions.cpp src/status_publisher.cpp src/status_diagnostics.cpp
-  src/parameter.cpp src/blob_transfer.cpp src/shard_worker.cpp)
+  src/parameter.cpp src/blob_transfer.cpp src/shard_worker.cpp src/master_watch.cpp)
 target_include_directories(ftncfm_ros PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ftncfm_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})

@@ -17,6 +17,7 @@
 
 #include "ftncfm_models/policy_model.h"
 #include "ftncfm_ros/conversions.h"
+#include "ftncfm_ros/master_watch.h"
 #include "ftncfm_ros/parameter.h"
 
 namespace ftncfm::influence {
@@ -132,10 +133,14 @@ ftncfm_msgs::ScoreInfluenceResult InfluenceCoordinator::run(
   EtaEstimator eta;
   eta.start();
   double last_live = monotonicSeconds();
+  // A restarted master leaves the workers unable to find request_shard: end the job saying so.
+  ftncfm_ros::MasterWatch master(request_shard_.getService(), params_.no_worker_timeout);
   const uint64_t total = job->totalSamples();
   while (true) {
     cancel.throwIfCancelled();
     uint64_t done = 0;
+    const std::string master_lost = master.check(monotonicSeconds());
+    if (!master_lost.empty()) throw std::runtime_error(master_lost);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const double now = monotonicSeconds();
