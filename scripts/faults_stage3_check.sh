@@ -12,28 +12,13 @@ bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
 work="${1:-$(mktemp -d /tmp/faults_stage3.XXXXXX)}"
 mkdir -p "$work"
 cd "$work"
-log() { echo "[faults_stage3] $*"; }
-
-# Waits until FILE contains a line matching PATTERN (the job's own progress), then SIGKILLs PID.
-kill_after() {
-  local pid=$1 file=$2 pattern=$3
-  until grep -q "$pattern" "$file" 2>/dev/null; do
-    kill -0 "$pid" 2>/dev/null || { log "the run ended before '$pattern'"; return 1; }
-    sleep 0.2
-  done
-  kill -KILL "$pid"
-  wait "$pid" 2>/dev/null || true
-}
+# shellcheck disable=SC2034  # read by faults_small_data.sh
+log_tag=faults_stage3
+# shellcheck source=scripts/faults_small_data.sh
+source "$root/scripts/faults_small_data.sh"
 
 log "data in $work"
-"$bin/ftncfm_sim/ftncfm_record" --dir demos --set demo --tasks reach_yellow_ball,reach_red_cube \
-  --episodes 4 --seed 3 --width 32 --height 32 >record.log 2>&1
-"$bin/ftncfm_ingest/ftncfm_ingest" -o data.ftds --image_width 32 --image_height 32 demos/*.bag \
-  >ingest.log 2>&1
-small=(--image-size 32 --cnn-channels "8,16" --d-model 16 --heads 2 --layers 1 --feedforward 32
-  --action-hidden 16 --batch 8 --threads 1)
-"$bin/ftncfm_models/ftncfm_train" --data data.ftds --out guide.ckpt "${small[@]}" \
-  --budget-steps 40 >guide.log 2>&1
+make_small_data 4
 "$bin/ftncfm_influence/ftncfm_influence" --data data.ftds --model guide.ckpt --out influence.json \
   --depth 20 --repeats 1 >influence.log 2>&1
 
