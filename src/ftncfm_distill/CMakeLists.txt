@@ -174,4 +174,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_distill_workers ftncfm_distill_ros nlohmann_json::nlohmann_json)
   add_dependencies(test_distill_workers distill_node distill_worker)
   add_rostest(test/distill_worker_faults.test DEPENDENCIES test_distill_workers)
+  # The ROS master restarted mid-task: the test runs its own master, distill_node and a worker.
+  catkin_add_gtest(test_distill_master_restart test/test_distill_master_restart.cpp)
+  target_link_libraries(test_distill_master_restart ftncfm_distill_ros)
+  target_compile_definitions(test_distill_master_restart PRIVATE
+    DISTILL_PACKAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" DISTILL_NODE_BIN="$<TARGET_FILE:distill_node>"
+    DISTILL_WORKER_BIN="$<TARGET_FILE:distill_worker>")
+  add_dependencies(test_distill_master_restart distill_node distill_worker)
 endif()

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ftncfm_ros/master_watch.h"
 #include "ftncfm_ros/parameter.h"
 
 namespace ftncfm {
@@ -88,9 +89,13 @@ std::vector<TaskCoreset> DistillTaskCoordinator::distribute(
   ROS_INFO_STREAM("distill_node: " << assignments.size() << " tasks for distill workers (job "
                                    << job->id << ")");
   double last_live = monotonicSeconds();
+  // A restarted master leaves the workers unable to find request_task: end the job saying so.
+  ftncfm_ros::MasterWatch master(request_task_.getService(), params_.no_worker_timeout);
   while (true) {
     cancel.throwIfCancelled();
     uint64_t done = 0;
+    const std::string master_lost = master.check(monotonicSeconds());
+    if (!master_lost.empty()) throw std::runtime_error(master_lost);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const double now = monotonicSeconds();

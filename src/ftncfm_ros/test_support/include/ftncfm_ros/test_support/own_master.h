@@ -1,0 +1,63 @@
+// For tests that restart the ROS master under running nodes (issue 15): processes started in a
+// process group of their own and killed with it, and a master of the test's own on a port from
+// its pid. Header-only, test use only (not installed).
+#pragma once
+
+#include <ros/master.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace ftncfm::test {
+
+// A child process in a process group of its own, killed with its group when the object goes.
+class ChildGroup {
+ public:
+  explicit ChildGroup(std::vector<std::string> argv) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::setpgid(0, 0);
+      std::vector<char*> args;
+      for (auto& a : argv) args.push_back(a.data());
+      args.push_back(nullptr);
+      ::execvp(args[0], args.data());
+      ::_exit(127);
+    }
+  }
+  ~ChildGroup() { kill(); }
+  ChildGroup(const ChildGroup&) = delete;
+  ChildGroup& operator=(const ChildGroup&) = delete;
+  void kill() {
+    if (pid_ <= 0) return;
+    ::kill(-pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// Call in main() before ros::init: ROS_MASTER_URI becomes http://127.0.0.1:<port from the pid>,
+// so the test's master never meets another test's.
+inline void useOwnMasterPort() {
+  const std::string port = std::to_string(20000 + ::getpid() % 20000);
+  ::setenv("FTNCFM_TEST_MASTER_PORT", port.c_str(), 1);
+  ::setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + port).c_str(), 1);
+  ::setenv("ROS_IP", "127.0.0.1", 1);
+  ::unsetenv("ROS_HOSTNAME");
+}
+
+inline std::string ownMasterPort() { return std::getenv("FTNCFM_TEST_MASTER_PORT"); }
+
+// The master itself, not roscore: roslaunch puts the master in a session of its own, which a
+// kill of roscore's group leaves running.
+inline std::vector<std::string> ownMasterCommand() {
+  return {"rosmaster", "--core", "-p", ownMasterPort()};
+}
+
+}  // namespace ftncfm::test
