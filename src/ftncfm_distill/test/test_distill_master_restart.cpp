@@ -27,8 +27,8 @@ namespace fs = std::filesystem;
 TEST(DistillMasterRestart, AGoalWhoseMasterRestartsIsAbortedWithTheReason) {
   test::TempDir dir("distill_master_restart");
   const test::ModelFixtureFiles files = test::writeModelFixture(dir.file("fixture"));
-  auto master = std::make_unique<test::ChildGroup>(test::ownMasterCommand());
-  ASSERT_TRUE(test::waitUntil([] { return ros::master::check(); }, 120.0)) << "no master";
+  auto master = test::startOwnMaster(120.0);
+  ASSERT_TRUE(master) << "no master";
   ros::start();
   // The node's parameters as distill_workers.test gives them.
   for (const std::string file : {"config/distill.yaml", "test/distill_node_test.yaml",
@@ -66,10 +66,7 @@ TEST(DistillMasterRestart, AGoalWhoseMasterRestartsIsAbortedWithTheReason) {
   client.send(goal);
   ASSERT_TRUE(test::waitUntil([&] { return distilling.load(); }, 120.0)) << "no task started";
 
-  master->kill();
-  ASSERT_TRUE(test::waitUntil([] { return !ros::master::check(); }, 30.0));
-  master = std::make_unique<test::ChildGroup>(test::ownMasterCommand());
-  ASSERT_TRUE(test::waitUntil([] { return ros::master::check(); }, 120.0)) << "no new master";
+  ASSERT_TRUE(test::restartOwnMaster(master, 120.0)) << "the master did not restart";
 
   ASSERT_TRUE(client.wait(120.0)) << "the goal neither finished nor reported the restart";
   EXPECT_EQ(client.state(), actionlib::SimpleClientGoalState::ABORTED);

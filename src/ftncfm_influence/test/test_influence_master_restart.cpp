@@ -18,8 +18,8 @@ namespace fs = std::filesystem;
 TEST(InfluenceMasterRestart, AJobWhoseMasterRestartsIsAbortedWithTheReason) {
   test::TempDir dir("influence_master_restart");
   const test::ModelFixtureFiles files = test::writeModelFixture(dir.file("fixture"));
-  auto master = std::make_unique<test::ChildGroup>(test::ownMasterCommand());
-  ASSERT_TRUE(test::waitUntil([] { return ros::master::check(); }, 120.0)) << "no master";
+  auto master = test::startOwnMaster(120.0);
+  ASSERT_TRUE(master) << "no master";
   ros::start();
 
   const std::string ns = "/influence_coordinator/";
@@ -48,10 +48,7 @@ TEST(InfluenceMasterRestart, AJobWhoseMasterRestartsIsAbortedWithTheReason) {
       },
       120.0));
 
-  master->kill();
-  ASSERT_TRUE(test::waitUntil([] { return !ros::master::check(); }, 30.0));
-  master = std::make_unique<test::ChildGroup>(test::ownMasterCommand());
-  ASSERT_TRUE(test::waitUntil([] { return ros::master::check(); }, 120.0)) << "no new master";
+  ASSERT_TRUE(test::restartOwnMaster(master, 120.0)) << "the master did not restart";
 
   ASSERT_TRUE(client.wait(120.0)) << "the job neither finished nor reported the restart";
   EXPECT_EQ(client.state(), actionlib::SimpleClientGoalState::ABORTED);

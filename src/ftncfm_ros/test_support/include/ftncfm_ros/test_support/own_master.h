@@ -9,8 +9,11 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "ftncfm_ros/test_support/action_test_client.h"
 
 namespace ftncfm::test {
 
@@ -58,6 +61,22 @@ inline std::string ownMasterPort() { return std::getenv("FTNCFM_TEST_MASTER_PORT
 // kill of roscore's group leaves running.
 inline std::vector<std::string> ownMasterCommand() {
   return {"rosmaster", "--core", "-p", ownMasterPort()};
+}
+
+// Starts the test's master; null when it does not answer within timeout_s.
+inline std::unique_ptr<ChildGroup> startOwnMaster(double timeout_s) {
+  auto master = std::make_unique<ChildGroup>(ownMasterCommand());
+  if (!waitUntil([] { return ros::master::check(); }, timeout_s)) return nullptr;
+  return master;
+}
+
+// Kills `master`, waits until it no longer answers and starts a new one on the same port: a
+// master restarted under running nodes, as they see it. False when either wait times out.
+inline bool restartOwnMaster(std::unique_ptr<ChildGroup>& master, double timeout_s) {
+  master->kill();
+  if (!waitUntil([] { return !ros::master::check(); }, timeout_s)) return false;
+  master = startOwnMaster(timeout_s);
+  return master != nullptr;
 }
 
 }  // namespace ftncfm::test
