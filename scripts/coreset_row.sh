@@ -101,7 +101,7 @@ try:
     row = json.load(open(row_path))
 except (OSError, ValueError):
     row = {"method": method, "ratio": float(ratio), "seeds": {}}
-row.update({"samples": manifest.get("sample_count"), "dataset_id": manifest.get("dataset_id"),
+row.update({"samples": manifest.get("sample_count"), "dataset_id": manifest.get("dataset", {}).get("id"),
             "distill_status": manifest.get("status"), "distill_iterations": manifest.get("iterations"),
             "distill_seconds": distill_seconds, "seed_range": seed_range,
             "episodes_per_task": int(episodes)})

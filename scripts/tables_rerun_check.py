@@ -63,7 +63,7 @@ def main():
         return 2
     rerun = summary["per_seed"][args.seed]
     difference = rerun["success"] - committed["success"]
-    row_json = load_json(os.path.join(directory, "row.json"), {})
+    manifest = load_json(os.path.join(directory, "coreset", "manifest.json"), {})
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
     doc = {
         "row": args.row, "seed": args.seed, "tolerance": args.tolerance,
@@ -74,7 +74,8 @@ def main():
                   "train_steps": rerun.get("train_steps"), "episodes": rerun.get("episodes"),
                   "outcomes": rerun.get("outcomes"),
                   "coreset_bag_sha256": sha256(os.path.join(directory, "coreset", "coreset.bag")),
-                  "dataset_id": row_json.get("dataset_id"), "commit": commit,
+                  "dataset_id": manifest.get("dataset", {}).get("id"),
+                  "guide_model_id": manifest.get("guide_model", {}).get("id"), "commit": commit,
                   "cpu": cpu_model()},
         "difference": difference,
         "within_tolerance": abs(difference) <= args.tolerance,

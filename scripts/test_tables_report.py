@@ -88,6 +88,22 @@ def problems():
             found.append(f"random_5 comparison {test}, expected 6 pairs")
         elif (test["mcnemar"]["b"], test["mcnemar"]["c"]) != (5, 0):
             found.append(f"McNemar counts {test['mcnemar']}, expected b 5 c 0")
+        # The rerun check: the same folder as its own rerun is within tolerance; a rerun whose
+        # seed 101 lost one more episode (0.5 -> 0.333) is not, and says so with exit 1.
+        check = [sys.executable, os.path.join(here, "tables_rerun_check.py"), "--tables", out,
+                 "--rerun-dir", tables, "--row", "ftncfm_5", "--seed", "101",
+                 "--json", os.path.join(tmp, "rerun.json")]
+        run = subprocess.run(check, capture_output=True, text=True)
+        if run.returncode != 0 or not json.load(open(os.path.join(tmp, "rerun.json")))["tasks_equal"]:
+            found.append(f"rerun check of identical rows: exit {run.returncode} {run.stdout}{run.stderr}")
+        worse = os.path.join(tmp, "worse")
+        make_row(worse, "ftncfm_5", "ftncfm", {
+            "101": {TASKS[0]: [True, False], TASKS[1]: [True, False], TASKS[2]: [False, False]}})
+        check[check.index("--rerun-dir") + 1] = worse
+        run = subprocess.run(check, capture_output=True, text=True)
+        difference = json.load(open(os.path.join(tmp, "rerun.json")))["difference"]
+        if run.returncode != 1 or abs(difference + 1 / 6) > 1e-12:
+            found.append(f"rerun check 1/6 lower: exit {run.returncode}, difference {difference}")
         with open(md) as f:
             text = f.read()
         if text.count("tables:begin") != 1 or "kept text" not in text:
