@@ -45,10 +45,10 @@ class ChildGroup {
   pid_t pid_ = -1;
 };
 
-// Call in main() before ros::init: ROS_MASTER_URI becomes http://127.0.0.1:<port from the pid>,
-// so the test's master never meets another test's.
+// Call in main() before ros::init: ROS_MASTER_URI becomes http://127.0.0.1:<port from the pid>
+// (20000-31999, below the kernel's ephemeral ports), so the test's master never meets another's.
 inline void useOwnMasterPort() {
-  const std::string port = std::to_string(20000 + ::getpid() % 20000);
+  const std::string port = std::to_string(20000 + ::getpid() % 12000);
   ::setenv("FTNCFM_TEST_MASTER_PORT", port.c_str(), 1);
   ::setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + port).c_str(), 1);
   ::setenv("ROS_IP", "127.0.0.1", 1);
