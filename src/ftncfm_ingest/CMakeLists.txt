@@ -94,6 +94,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_ingest_cli ftncfm_ingest_ros gtest_main)
   target_compile_definitions(test_ingest_cli PRIVATE INGEST_CLI="$<TARGET_FILE:ftncfm_ingest_cli>")
   add_dependencies(test_ingest_cli ftncfm_ingest_cli)
+  # The ROS master restarted under an idle ingest_node: its own master and node (own_master.h).
+  catkin_add_gtest(test_ingest_master_restart test/test_ingest_master_restart.cpp)
+  target_link_libraries(test_ingest_master_restart ftncfm_ingest_ros)
+  target_compile_definitions(test_ingest_master_restart PRIVATE
+    INGEST_NODE_BIN="$<TARGET_FILE:ingest_node>")
+  add_dependencies(test_ingest_master_restart ingest_node)
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_ingest_defaults test/ingest_defaults.test test/test_ingest_defaults.cpp)

@@ -13,6 +13,7 @@
 #include "ftncfm_ingest/bag_paths.h"
 #include "ftncfm_ingest/live_recorder.h"
 #include "ftncfm_ros/job_action_server.h"
+#include "ftncfm_ros/master_watch.h"
 #include "ftncfm_ros/status_publisher.h"
 
 namespace ftncfm::ingest {
@@ -145,7 +146,7 @@ int IngestNode::serveAction() {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   ros::waitForShutdown();
-  return 0;
+  return ftncfm_ros::masterRestartExitStatus();  // non-zero: respawn brings it back
 }
 
 }  // namespace ftncfm::ingest

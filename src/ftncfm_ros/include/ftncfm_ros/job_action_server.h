@@ -1,18 +1,22 @@
 // An actionlib server for one long job at a time, in the ros_controllers style: the job runs on the
-// action server's own thread (never the callback thread), reports ftncfm::Progress as feedback and on
-// a latched status topic, and a cancel request sets the job's CancelToken. The job returns a Result;
-// every ftncfm action result has `success` and `error` fields, which this class fills on failure.
+// action server's own thread (never the callback thread), reports ftncfm::Progress as feedback and
+// on a latched status topic, and a cancel request sets the job's CancelToken. The job returns a
+// Result; every ftncfm action result has `success` and `error` fields, which this class fills on
+// failure. A ROS master restarted under the node shuts it down between jobs (IdleMasterWatch): the
+// node's main returns masterRestartExitStatus().
 #pragma once
 
 #include <actionlib/server/simple_action_server.h>
 #include <ros/ros.h>
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
 
 #include "ftncfm_core/progress.h"
 #include "ftncfm_ros/conversions.h"
+#include "ftncfm_ros/master_watch.h"
 #include "ftncfm_ros/status_publisher.h"
 
 namespace ftncfm_ros {
@@ -23,15 +27,17 @@ class JobActionServer {
   ACTION_DEFINITION(ActionSpec);
   // The job gets the goal, a progress sink and a cancel token; it throws ftncfm::Cancelled when the
   // token is set and any std::exception on failure. It must leave nothing half-written either way.
-  using Job = std::function<Result(const Goal&, const ftncfm::ProgressSink&,
-                                   const ftncfm::CancelToken&)>;
+  using Job =
+      std::function<Result(const Goal&, const ftncfm::ProgressSink&, const ftncfm::CancelToken&)>;
 
   JobActionServer(ros::NodeHandle& nh, const std::string& action_name, Job job,
                   double feedback_rate_hz = 10.0)
       : job_(std::move(job)),
         status_(nh, action_name + "/status_summary", ros::this_node::getName()),
         min_feedback_period_(feedback_rate_hz > 0 ? 1.0 / feedback_rate_hz : 0.0),
-        server_(nh, action_name, [this](const GoalConstPtr& goal) { execute(goal); }, false) {
+        server_(
+            nh, action_name, [this](const GoalConstPtr& goal) { execute(goal); }, false),
+        master_watch_(nh, action_name, [this] { return busy_.load(); }) {
     server_.registerPreemptCallback([this] {
       if (token_) token_->cancel();
     });
@@ -42,6 +48,7 @@ class JobActionServer {
 
  private:
   void execute(const GoalConstPtr& goal) {
+    busy_ = true;
     token_ = std::make_shared<ftncfm::CancelToken>();
     last_feedback_ = ros::WallTime(0);
     last_stage_.clear();
@@ -65,6 +72,7 @@ class JobActionServer {
       server_.setAborted(result, err.what());
     }
     token_.reset();
+    busy_ = false;
   }
 
   void report(const ftncfm::Progress& progress) {
@@ -88,7 +96,9 @@ class JobActionServer {
   ros::WallTime last_feedback_;
   std::string last_stage_;
   std::shared_ptr<ftncfm::CancelToken> token_;
+  std::atomic<bool> busy_{false};
   actionlib::SimpleActionServer<ActionSpec> server_;
+  IdleMasterWatch master_watch_;  // last: gone before what it looks at
 };
 
 }  // namespace ftncfm_ros

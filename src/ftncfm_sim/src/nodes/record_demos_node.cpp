@@ -1,6 +1,7 @@
 // Demonstration recorder node: see record_demos_server.h and config/record_demos.yaml.
 #include <ros/ros.h>
 
+#include "ftncfm_ros/master_watch.h"
 #include "ftncfm_sim/record_demos_server.h"
 
 int main(int argc, char** argv) {
@@ -14,5 +15,5 @@ int main(int argc, char** argv) {
     ROS_FATAL_STREAM("record_demos: " << err.what());
     return 1;
   }
-  return 0;
+  return ftncfm_ros::masterRestartExitStatus();  // non-zero: respawn brings it back
 }

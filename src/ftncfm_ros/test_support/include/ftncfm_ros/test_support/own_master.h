@@ -3,6 +3,7 @@
 // its pid. Header-only, test use only (not installed).
 #pragma once
 
+#include <fcntl.h>
 #include <ros/master.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -10,6 +11,7 @@
 
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,31 +20,54 @@
 namespace ftncfm::test {
 
 // A child process in a process group of its own, killed with its group when the object goes.
+// `output_path` not empty: the child's stdout and stderr go to that file.
 class ChildGroup {
  public:
-  explicit ChildGroup(std::vector<std::string> argv) {
+  explicit ChildGroup(std::vector<std::string> argv, const std::string& output_path = "") {
     pid_ = ::fork();
     if (pid_ == 0) {
       ::setpgid(0, 0);
+      if (!output_path.empty()) {
+        const int fd = ::open(output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd < 0) ::_exit(126);
+        ::dup2(fd, STDOUT_FILENO);
+        ::dup2(fd, STDERR_FILENO);
+      }
       std::vector<char*> args;
       for (auto& a : argv) args.push_back(a.data());
       args.push_back(nullptr);
       ::execvp(args[0], args.data());
       ::_exit(127);
     }
+    group_ = pid_;
   }
   ~ChildGroup() { kill(); }
   ChildGroup(const ChildGroup&) = delete;
   ChildGroup& operator=(const ChildGroup&) = delete;
   void kill() {
+    if (group_ > 0) ::kill(-group_, SIGKILL);  // what the child started too, after it exited
+    group_ = -1;
     if (pid_ <= 0) return;
-    ::kill(-pid_, SIGKILL);
     ::waitpid(pid_, nullptr, 0);
     pid_ = -1;
+  }
+  // The child's exit status once it has exited by itself within timeout_s (128 + N: killed by
+  // signal N, as a shell says), nullopt while it still runs.
+  std::optional<int> waitExit(double timeout_s) {
+    if (pid_ <= 0) return exit_status_;
+    int status = 0;
+    if (!waitUntil([&] { return ::waitpid(pid_, &status, WNOHANG) == pid_; }, timeout_s)) {
+      return std::nullopt;
+    }
+    pid_ = -1;
+    exit_status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return exit_status_;
   }
 
  private:
   pid_t pid_ = -1;
+  pid_t group_ = -1;
+  std::optional<int> exit_status_;
 };
 
 // Call in main() before ros::init: ROS_MASTER_URI becomes http://127.0.0.1:<port from the pid>
