@@ -6,7 +6,8 @@
 # 2. The ROS master killed and started again under ingest_node while it serves an IngestBags goal
 #    (the node held with SIGSTOP meanwhile, so the ingest is surely midway): the goal succeeds,
 #    its result reaches the client over the connection made before, the cache equals the
-#    command's byte for byte; the new master does not know the node's action any more.
+#    command's byte for byte; then the node, idle and unknown to the new master, exits with
+#    status 75 saying why (IdleMasterWatch), for respawn to start it again.
 # Small data made with the project's own tools (2 tasks x 60 recorded episodes, 32 x 32).
 # Usage: bash scripts/with-ros.sh bash scripts/faults_stage1_check.sh [WORK_DIR]
 # Exit 0 when both hold; about 1 minute on 2 cores. Uses a master of its own on port 11489.
@@ -95,11 +96,21 @@ else
   log "ingest_node: cache DIFFERS from the command's"
   status=1
 fi
-log "ingest_node: the new master on its action: $(rostopic info /ingest_node/ingest_bags/goal 2>&1 | head -1)"
+# Then, idle and out of reach (the new master does not know its action), the node exits with
+# status 75 naming the master, so that respawn brings it back registered with the new master.
+node_rc=0
+if wait_for "grep -q 'exits with status 75' node.log"; then
+  wait $node || node_rc=$?
+  log "ingest_node: exited with status $node_rc after the goal:" \
+    "$(grep -o 'the ROS master at [^ ]* was restarted under this node' node.log | tail -1)"
+else
+  log "ingest_node: still running after the goal, nothing reported"
+  kill $node 2>/dev/null || true
+  wait $node 2>/dev/null || true
+fi
+[ "$node_rc" -eq 75 ] || status=1
 # rostopic's clean exit would unregister from the master: these two would linger.
 kill -KILL $echo_pid $pub_pid 2>/dev/null || true
-kill $node 2>/dev/null || true
-wait $node 2>/dev/null || true
 kill $master
 wait $master 2>/dev/null || true
 exit $status
