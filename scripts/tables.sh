@@ -63,6 +63,15 @@ case "$PHASE" in
 esac
 rows="${ROWS:-$rows}"
 
+# The finished units of the tables of record are kept in git (data/ is not): restored before the
+# units run, so a fresh checkout resumes what an earlier machine finished; saved after them.
+kept="$root/docs/results/tables_rows"
+keep_units() {
+  [ "$out" = "$data/tables" ] || return 0
+  /usr/bin/python3 "$root/scripts/tables_rows.py" "$1" --tables-dir "$out" \
+    $([ "$1" = save ] && echo --into || echo --from) "$kept"
+}
+
 report() {
   # The synthetic images beside their nearest real samples, per family, and how far they drifted.
   if [ -f "$out/ftncfm_5/coreset.ftds" ]; then
@@ -77,6 +86,7 @@ report() {
     --stage2-dir "$data/stage2"
 }
 if [ "${REPORT_ONLY:-0}" = 1 ]; then
+  keep_units save
   report
   exit 0
 fi
@@ -89,6 +99,8 @@ else
   log "stage 2 -> $refined"
   run_stage2 "$bin" "$CACHE" "$GUIDE" "$INFLUENCE" "$data/stage2" "$INPUT_THREADS"
 fi
+
+keep_units restore
 
 # row_settings NAME: the method, ratio, weights, seeds and seed range of one row.
 row_settings() {
@@ -158,6 +170,7 @@ run_unit() {  # run_unit NAME SEED
     bash "$root/scripts/coreset_row.sh" "$out/$name" "$METHOD" "$RATIO" "$seed" \
     >>"$out/$name.log" 2>&1 || { log "$name seed $seed: FAILED (see $out/$name.log)"; return 1; }
   log "$name seed $seed: done ($(tail -n 2 "$out/$name.log" | head -n 1))"
+  keep_units save >/dev/null
 }
 
 failed=0
@@ -174,6 +187,7 @@ while [ "$running" -gt 0 ]; do
   wait -n || failed=1
   running=$((running - 1))
 done
+keep_units save
 [ "${REPORT:-1}" = 0 ] || report
 [ "$failed" = 0 ] || { log "some rows failed (their logs are in $out)"; exit 1; }
 log "done: $out$([ "${REPORT:-1}" = 0 ] || echo ", docs/results/tables.json")"

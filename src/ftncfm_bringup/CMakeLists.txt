@@ -109,6 +109,9 @@ if(CATKIN_ENABLE_TESTING)
   set(tables_report_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-tables_report.xml)
   catkin_run_tests_target(tables tables_report tables-tables_report.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_tables_report.py ${tables_report_result}")
+  set(tables_rows_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-tables_rows.xml)
+  catkin_run_tests_target(tables tables_rows tables-tables_rows.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_tables_rows.py ${tables_rows_result}")
   # Phase-balanced weights of the lab's coreset attempts (docs/lab-log.md entry 5).
   set(phase_balance_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-phase_balance.xml)
   catkin_run_tests_target(tables phase_balance tables-phase_balance.xml
