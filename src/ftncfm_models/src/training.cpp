@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -46,8 +47,8 @@ struct LoopState {
   double last_val = std::numeric_limits<double>::quiet_NaN();
   double elapsed_seconds = 0.0;  // of earlier runs
   std::vector<TrainingProgress> evaluations;
-  double learning_rate = 0.0;             // the current one (after decays)
-  std::vector<int64_t> lr_decay_steps;    // one per decay done
+  double learning_rate = 0.0;           // the current one (after decays)
+  std::vector<int64_t> lr_decay_steps;  // one per decay done
 };
 
 nlohmann::json progressJson(const TrainingProgress& p) {
@@ -83,10 +84,17 @@ nlohmann::json inputsJson(const TrainingSet& set) {
                                     : set.validation_data == set.train_data
                                         ? train_id
                                         : datasetId(*set.validation_data);
-  return {{"train_data", train_id},
-          {"train_indices", indicesHash(set.train_indices)},
-          {"validation_data", validation_id},
-          {"validation_indices", indicesHash(set.validation_indices)}};
+  nlohmann::json inputs = {{"train_data", train_id},
+                           {"train_indices", indicesHash(set.train_indices)},
+                           {"validation_data", validation_id},
+                           {"validation_indices", indicesHash(set.validation_indices)}};
+  // Only when weighted, so an unweighted run's inputs (and older states) stay as they were.
+  if (!set.train_weights.empty()) {
+    inputs["train_weights"] =
+        hex64(fnv1a64(reinterpret_cast<const uint8_t*>(set.train_weights.data()),
+                      set.train_weights.size() * sizeof(double)));
+  }
+  return inputs;
 }
 
 void saveTrainingState(const std::string& path, const TrainingConfig& config,
@@ -208,6 +216,14 @@ ResumedState loadTrainingState(const std::string& path, const TrainingConfig& co
       const std::string train = was.value("train_data", std::string());
       const std::string validation = was.value("validation_data", std::string());
       if (train == inputs.at("train_data") && validation == inputs.at("validation_data")) {
+        if (was.value("train_indices", std::string()) == inputs.at("train_indices") &&
+            was.value("validation_indices", std::string()) == inputs.at("validation_indices")) {
+          // The same samples: what differs is the loss weights (a hash of them, or none).
+          throw std::invalid_argument("it was trained with sample weights " +
+                                      was.value("train_weights", std::string("none")) +
+                                      ", this run has " +
+                                      inputs.value("train_weights", std::string("none")));
+        }
         throw std::invalid_argument(
             "it was trained on other train or validation samples of data set " + train);
       }
@@ -259,6 +275,22 @@ double validationLoss(const PolicyModel& model, const TrainingSet& set) {
   return model.loss(*set.validation_data, set.validation_indices);
 }
 
+void checkWeights(const TrainingSet& set) {
+  if (set.train_weights.empty()) return;
+  if (set.train_weights.size() != set.train_indices.size()) {
+    throw std::invalid_argument("training set: " + std::to_string(set.train_weights.size()) +
+                                " weights for " + std::to_string(set.train_indices.size()) +
+                                " training samples");
+  }
+  for (size_t i = 0; i < set.train_weights.size(); ++i) {
+    if (!(std::isfinite(set.train_weights[i]) && set.train_weights[i] > 0.0)) {
+      throw std::invalid_argument(
+          "training set: sample " + set.train_data->samples[set.train_indices[i]].id.str() +
+          " has weight " + std::to_string(set.train_weights[i]) + ", not finite and > 0");
+    }
+  }
+}
+
 void checkIndices(const Dataset* data, const std::vector<size_t>& indices, const char* what) {
   if (data == nullptr) return;
   for (size_t index : indices) {
@@ -303,7 +335,7 @@ void TrainingConfig::validate() const {
 }
 
 TrainingSet TrainingSet::split(const Dataset& data) {
-  return {&data, data.train_indices, &data, data.validation_indices};
+  return {&data, data.train_indices, &data, data.validation_indices, {}};
 }
 
 TrainingSet TrainingSet::all(const Dataset& train, const Dataset* validation) {
@@ -314,6 +346,36 @@ TrainingSet TrainingSet::all(const Dataset& train, const Dataset* validation) {
   set.validation_data = validation;
   if (validation != nullptr) set.validation_indices = validation->validation_indices;
   return set;
+}
+
+std::vector<double> sampleWeightsFromFile(const std::string& path, const Dataset& data,
+                                          const std::vector<size_t>& indices) {
+  auto refuse = [&](const std::string& message) {
+    throw std::invalid_argument("sample weights '" + path + "': " + message);
+  };
+  std::ifstream file(path);
+  if (!file) refuse("cannot be read");
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(file);
+  } catch (const nlohmann::json::exception& error) {
+    refuse(std::string("not JSON (") + error.what() + ")");
+  }
+  if (!json.is_object()) refuse("not a JSON object {\"sample id\": weight, ...}");
+  std::vector<double> weights;
+  weights.reserve(indices.size());
+  for (size_t index : indices) {
+    const std::string id = data.samples.at(index).id.str();
+    const auto entry = json.find(id);
+    if (entry == json.end()) refuse("no weight for training sample " + id);
+    if (!entry->is_number()) refuse("the weight of " + id + " is not a number");
+    const double weight = entry->get<double>();
+    if (!(std::isfinite(weight) && weight > 0.0)) {
+      refuse("the weight of " + id + " is " + entry->dump() + ", not finite and > 0");
+    }
+    weights.push_back(weight);
+  }
+  return weights;
 }
 
 int64_t guideBudgetSteps(int64_t standard_steps, double fraction) {
@@ -336,6 +398,7 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   }
   checkIndices(set.train_data, set.train_indices, "train");
   checkIndices(set.validation_data, set.validation_indices, "validation");
+  checkWeights(set);
   torch::set_num_threads(config.threads);
   if (config.tune_malloc) tuneMallocForTorch();
   // A file-size limit then fails the state's write, named, instead of killing the process.
@@ -395,6 +458,12 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   double window_loss = 0.0, window_seconds = 0.0;
   int64_t window_steps = 0;
   std::vector<size_t> batch_indices(batch_size);
+  // Equal weights are the unweighted loss, computed as such so the run is bit for bit the same.
+  const bool weighted = !set.train_weights.empty() &&
+                        std::adjacent_find(set.train_weights.begin(), set.train_weights.end(),
+                                           std::not_equal_to<double>()) != set.train_weights.end();
+  torch::Tensor batch_weights;
+  if (weighted) batch_weights = torch::empty({static_cast<int64_t>(batch_size)}, torch::kFloat);
   while (loop.step < total_steps) {
     if (cancel != nullptr && cancel->cancelled()) {
       checkpoint();  // the state after the last whole step, so a later run resumes from here
@@ -407,6 +476,10 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
     }
     for (size_t i = 0; i < batch_size; ++i) {
       batch_indices[i] = set.train_indices[loop.order[loop.cursor + i]];
+      if (weighted) {
+        batch_weights[static_cast<int64_t>(i)] =
+            static_cast<float>(set.train_weights[loop.order[loop.cursor + i]]);
+      }
     }
     loop.cursor += batch_size;
     Batch batch = encoder.encode(*set.train_data, batch_indices);
@@ -415,7 +488,7 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
     }
     net.train();
     optimizer.zero_grad();
-    const auto loss = net.loss(batch);
+    const auto loss = weighted ? net.loss(batch, batch_weights) : net.loss(batch);
     loss.backward();
     optimizer.step();
     net.eval();
@@ -462,8 +535,7 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
         std::fflush(stdout);
       }
     }
-    bool converged =
-        config.budget_steps == 0 && loop.evals_without_improvement >= config.patience;
+    bool converged = config.budget_steps == 0 && loop.evals_without_improvement >= config.patience;
     const int decays_done = static_cast<int>(loop.lr_decay_steps.size());
     const bool late = config.lr_decay_latest_step > 0 && decays_done == 0 &&
                       loop.step >= config.lr_decay_latest_step && loop.step < total_steps;
@@ -491,9 +563,9 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   }
   checkpoint();
   const double seconds = elapsed();
-  return TrainingResult{std::move(*model), loop.step,        seconds,
-                        stop_reason,        loop.best_val,    loop.lr_decay_steps,
-                        loop.last_val,      std::move(loop.evaluations)};
+  return TrainingResult{
+      std::move(*model), loop.step,           seconds,       stop_reason,
+      loop.best_val,     loop.lr_decay_steps, loop.last_val, std::move(loop.evaluations)};
 }
 
 }  // namespace ftncfm::models

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 
@@ -321,6 +323,114 @@ TEST_F(TrainingTest, AResumeChecksTheDataSetTheSamplesAndTheSeed) {
       << resumeError(allButOne(data, false), resume);
   resume.seed = 1;
   EXPECT_EQ(resumeError(allButOne(data, false), resume), "");
+}
+
+// Per-sample loss weights (importance weights of a coreset): one weight per training sample.
+std::vector<double> variedWeights(const TrainingSet& set, double scale) {
+  std::vector<double> weights;
+  for (size_t i = 0; i < set.train_indices.size(); ++i) weights.push_back(scale * (1 + i % 3));
+  return weights;
+}
+
+TEST_F(TrainingTest, EqualSampleWeightsGiveExactlyTheUnweightedRun) {
+  const Dataset data = test::tinyDataset(6, 8, 1);
+  auto config = tinyConfig();
+  config.budget_steps = 12;
+  const auto unweighted = train(data, config);
+  TrainingSet set = TrainingSet::split(data);
+  set.train_weights.assign(set.train_indices.size(), 2.5);
+  const auto weighted = train(set, config);
+  EXPECT_EQ(weighted.model.flatParameters(), unweighted.model.flatParameters());
+  EXPECT_EQ(weighted.final_val_loss, unweighted.final_val_loss);
+}
+
+TEST_F(TrainingTest, SampleWeightsChangeTheTrainingAndOnlyTheirRatiosCount) {
+  const Dataset data = test::tinyDataset(6, 8, 1);
+  auto config = tinyConfig();
+  config.budget_steps = 12;
+  const auto unweighted = train(data, config);
+  TrainingSet set = TrainingSet::split(data);
+  set.train_weights = variedWeights(set, 1.0);
+  const auto weighted = train(set, config);
+  EXPECT_NE(weighted.model.flatParameters(), unweighted.model.flatParameters());
+  // The loss is sum w l / sum w: weights x 4 (exact in floating point) train the same bits.
+  set.train_weights = variedWeights(set, 4.0);
+  EXPECT_EQ(train(set, config).model.flatParameters(), weighted.model.flatParameters());
+}
+
+TEST_F(TrainingTest, AZeroOrMissingSampleWeightIsRefusedNamingTheSample) {
+  const Dataset data = test::tinyDataset(4, 6, 1);
+  auto config = tinyConfig();
+  config.budget_steps = 1;
+  TrainingSet set = TrainingSet::split(data);
+  set.train_weights = variedWeights(set, 1.0);
+  set.train_weights[3] = 0.0;
+  const std::string id = data.samples[set.train_indices[3]].id.str();
+  try {
+    train(set, config);
+    ADD_FAILURE() << "a weight of 0 trained";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find(id), std::string::npos) << error.what();
+  }
+  set.train_weights[3] = NAN;
+  EXPECT_THROW(train(set, config), std::invalid_argument);
+  set.train_weights.pop_back();  // one weight too few
+  EXPECT_THROW(train(set, config), std::invalid_argument);
+
+  // The file form (ftncfm_train --sample-weights): the first bad or missing id is named.
+  auto fileError = [&](const std::string& text) -> std::string {
+    std::ofstream(path("weights.json")) << text;
+    try {
+      sampleWeightsFromFile(path("weights.json"), data, set.train_indices);
+    } catch (const std::invalid_argument& error) {
+      return error.what();
+    }
+    return "";
+  };
+  nlohmann::json weights = nlohmann::json::object();
+  for (size_t index : set.train_indices) weights[data.samples[index].id.str()] = 0.5;
+  EXPECT_EQ(fileError(weights.dump()), "");
+  EXPECT_EQ(sampleWeightsFromFile(path("weights.json"), data, set.train_indices),
+            std::vector<double>(set.train_indices.size(), 0.5));
+  const std::vector<nlohmann::json> bad_weights = {0, -1.0, nullptr, "1"};
+  for (const nlohmann::json& bad : bad_weights) {
+    nlohmann::json file = weights;
+    file[id] = bad;
+    const std::string error = fileError(file.dump());
+    EXPECT_NE(error.find(path("weights.json")), std::string::npos) << error;
+    EXPECT_NE(error.find(id), std::string::npos) << error;
+  }
+  nlohmann::json missing = weights;
+  missing.erase(id);
+  EXPECT_NE(fileError(missing.dump()).find("no weight for training sample " + id),
+            std::string::npos);
+  EXPECT_NE(fileError("[1, 2]").find("not a JSON object"), std::string::npos);
+  EXPECT_NE(fileError("{").find("not JSON"), std::string::npos);
+}
+
+// The weights are among a state's recorded inputs: a resume with other weights (or none) is
+// refused, one with the same weights continues.
+TEST_F(TrainingTest, AResumeChecksTheSampleWeights) {
+  const Dataset data = test::tinyDataset(4, 6, 1);
+  auto config = tinyConfig();
+  config.budget_steps = 2;
+  config.checkpoint_path = path("state.ckpt");
+  TrainingSet set = TrainingSet::split(data);
+  set.train_weights = variedWeights(set, 1.0);
+  train(set, config);
+
+  auto resume = tinyConfig();
+  resume.budget_steps = 4;
+  resume.resume_from = path("state.ckpt");
+  EXPECT_EQ(resumeError(set, resume), "");
+  TrainingSet other = set;
+  other.train_weights = variedWeights(set, 2.0);
+  EXPECT_NE(resumeError(other, resume).find("it was trained with sample weights"),
+            std::string::npos)
+      << resumeError(other, resume);
+  other.train_weights.clear();
+  EXPECT_NE(resumeError(other, resume).find("this run has none"), std::string::npos)
+      << resumeError(other, resume);
 }
 
 // Checked before any data is loaded (ftncfm_train exits 2): a rate that is not finite, an

@@ -273,7 +273,7 @@ int main(int argc, char** argv) {
     epoch.budget_steps = (n + epoch.batch_size - 1) / epoch.batch_size;
     epoch.log_every = epoch.budget_steps;
     epoch.print_progress = false;
-    ftncfm::models::TrainingSet epoch_set{&data, data.train_indices, nullptr, {}};
+    ftncfm::models::TrainingSet epoch_set{&data, data.train_indices, nullptr, {}, {}};
     const double epoch_seconds = ftncfm::models::train(epoch_set, epoch).seconds;
 
     // Issue 16 items 1 and 2, in epochs of the run above (same threads, same process): scoring all

@@ -93,6 +93,13 @@ class PolicyNetImpl : public torch::nn::Module {
   torch::Tensor features(const Batch& batch) { return torch::cat({embed(batch), batch.action}, 1); }
   // MSE on normalized actions, mean over samples and action dimensions.
   torch::Tensor loss(const Batch& batch) { return torch::mse_loss(forward(batch), batch.action); }
+  // sum_i w_i l_i / sum_i w_i, l_i the sample's MSE over action dimensions; `weights` (N) float.
+  // Importance weights 1 / (n p) make a p-drawn coreset's loss an estimate of the real one.
+  torch::Tensor loss(const Batch& batch, const torch::Tensor& weights) {
+    const auto per_sample =
+        torch::mse_loss(forward(batch), batch.action, at::Reduction::None).mean(1);
+    return (per_sample * weights).sum() / weights.sum();
+  }
   const ModelConfig& config() const { return config_; }
   // The FiLM condition of film_keypoints (ModelConfig::film_condition) from the word embeddings
   // (N, T, d) and the padding mask (N, T): (N, d).

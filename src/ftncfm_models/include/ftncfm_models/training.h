@@ -82,6 +82,9 @@ struct TrainingSet {
   std::vector<size_t> train_indices;
   const Dataset* validation_data = nullptr;  // null or no indices: no validation, no convergence
   std::vector<size_t> validation_indices;
+  // Optional loss weight per train_indices entry (finite, > 0), e.g. importance weights 1 / (n p)
+  // of a p-drawn coreset; empty: every sample weighs the same. Validation stays unweighted.
+  std::vector<double> train_weights;
 
   static TrainingSet split(const Dataset& data);  // data.train_indices / validation_indices
   static TrainingSet all(const Dataset& train, const Dataset* validation = nullptr);
@@ -105,6 +108,12 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
                      const TrainingCallback& callback = {}, const CancelToken* cancel = nullptr);
 TrainingResult train(const Dataset& data, const TrainingConfig& config,
                      const TrainingCallback& callback = {}, const CancelToken* cancel = nullptr);
+
+// The weight of every train_indices sample from a JSON object {"bag/episode/step": weight, ...}
+// (ftncfm_train --sample-weights): throws std::invalid_argument naming the file and the first id
+// whose weight is missing, not a number, not finite or not > 0. Ids of other samples are ignored.
+std::vector<double> sampleWeightsFromFile(const std::string& path, const Dataset& data,
+                                          const std::vector<size_t>& indices);
 
 // The guide model's budget: `fraction` of the standard (full-data) budget, at least one step.
 int64_t guideBudgetSteps(int64_t standard_steps, double fraction = 0.10);

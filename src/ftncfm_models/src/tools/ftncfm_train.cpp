@@ -23,6 +23,10 @@ constexpr char kUsage[] = R"(usage: ftncfm_train --data CACHE --out CHECKPOINT [
                           validates on its validation split
   --validation-data FILE  train on every sample of --data (a coreset) and validate on this
                           data set's validation split (the source data's held-out episodes)
+  --sample-weights FILE   JSON {"bag/episode/step": weight, ...}: the training loss is
+                          sum w l / sum w over the batch (importance weights 1/(n p) of a
+                          coreset, scripts/importance_weights.py); every training sample needs
+                          a finite weight > 0; validation stays unweighted
   --out FILE              policy checkpoint to write
   --result FILE           JSON summary (steps, seconds, stop reason, losses)
   --state FILE            training state for exact resume, written every --checkpoint-every steps
@@ -87,10 +91,11 @@ std::string weightsFingerprint(const ftncfm::models::PolicyModel& model) {
 int main(int argc, char** argv) {
   ftncfm::models::TrainingRunOptions options;
   ftncfm::models::TrainingConfig config;
-  std::string data_path, out_path, result_path, before_decay_path, validation_path;
+  std::string data_path, out_path, result_path, before_decay_path, validation_path, weights_path;
   const std::map<std::string, std::function<void(const std::string&)>> paths = {
       {"--data", [&](const std::string& v) { data_path = v; }},
       {"--validation-data", [&](const std::string& v) { validation_path = v; }},
+      {"--sample-weights", [&](const std::string& v) { weights_path = v; }},
       {"--out", [&](const std::string& v) { out_path = v; }},
       {"--result", [&](const std::string& v) { result_path = v; }},
       {"--state", [&](const std::string& v) { options.config.checkpoint_path = v; }},
@@ -125,6 +130,7 @@ int main(int argc, char** argv) {
     ftncfm::requireInputFile("--data", data_path);
     if (!validation_path.empty()) ftncfm::requireInputFile("--validation-data", validation_path);
     if (!config.resume_from.empty()) ftncfm::requireInputFile("--resume", config.resume_from);
+    if (!weights_path.empty()) ftncfm::requireInputFile("--sample-weights", weights_path);
     const std::pair<const char*, std::string> outputs[] = {
         {"--out", out_path},
         {"--state", config.checkpoint_path},
@@ -165,8 +171,22 @@ int main(int argc, char** argv) {
                                     " has no validation split");
       }
     }
-    const auto set = validation ? ftncfm::models::TrainingSet::all(data, &*validation)
-                                : ftncfm::models::TrainingSet::split(data);
+    auto set = validation ? ftncfm::models::TrainingSet::all(data, &*validation)
+                          : ftncfm::models::TrainingSet::split(data);
+    std::string weights_checksum;
+    if (!weights_path.empty()) {
+      // A start check like the ones above (exit 2), only it needs the data's sample ids.
+      try {
+        set.train_weights =
+            ftncfm::models::sampleWeightsFromFile(weights_path, data, set.train_indices);
+      } catch (const std::invalid_argument& error) {
+        std::fprintf(stderr, "ftncfm_train: %s\n", error.what());
+        return 2;
+      }
+      weights_checksum = ftncfm::fileChecksum(weights_path);
+      std::printf("ftncfm_train: %zu training sample weights from %s (fnv1a64 %s)\n",
+                  set.train_weights.size(), weights_path.c_str(), weights_checksum.c_str());
+    }
     const auto result = ftncfm::models::train(set, config);
     result.model.save(out_path);
     std::printf("ftncfm_train: %lld steps in %.1f s (%s), best val %.5f, final val %.5f -> %s\n",
@@ -178,6 +198,8 @@ int main(int argc, char** argv) {
                                 {"train_samples", set.train_indices.size()},
                                 {"validation_dataset", validation_path},
                                 {"validation_dataset_id", validation_info.id},
+                                {"sample_weights", weights_path},
+                                {"sample_weights_fnv1a64", weights_checksum},
                                 {"checkpoint", out_path},
                                 {"steps", result.steps},
                                 {"seconds", result.seconds},
