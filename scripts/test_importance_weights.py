@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""Checks scripts/importance_weights.py on made-up manifests: uniform p gives weight 1 for every
+sample, weights are 1 / (n_task p) normalized to mean 1 (n_task: real_samples split by the
+budgets), a probability of 0 is refused, and the command writes the JSON ftncfm_train reads.
+Usage: test_importance_weights.py (exit 0 when every check holds)"""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, here)
+from importance_weights import importance_weights  # noqa: E402
+
+
+def manifest(samples, tasks, budgets, real):
+    return {"tasks": tasks, "budgets": budgets, "real_samples": real,
+            "samples": [{"id": f"coreset/{k}/0", "task": t, "probability": p}
+                        for k, (t, p) in enumerate(samples)]}
+
+
+def main():
+    # Two tasks, 100 and 50 real samples, 10 % budgets, uniform p: every weight 1.
+    uniform = manifest([("a", 1 / 100)] * 10 + [("b", 1 / 50)] * 5, ["a", "b"], [10, 5], 150)
+    weights = importance_weights(uniform)
+    assert all(math.isclose(w, 1.0) for w in weights.values()), weights
+
+    # Tilted p: w proportional to 1 / (n_task p), mean 1.
+    tilted = manifest([("a", 0.02), ("a", 0.005), ("b", 0.04), ("b", 0.01)], ["a", "b"],
+                      [2, 2], 150)  # n_a = n_b = 75
+    weights = importance_weights(tilted)
+    raw = [1 / (75 * 0.02), 1 / (75 * 0.005), 1 / (75 * 0.04), 1 / (75 * 0.01)]
+    mean = sum(raw) / len(raw)
+    for k, r in enumerate(raw):
+        assert math.isclose(weights[f"coreset/{k}/0"], r / mean), (k, weights)
+    assert math.isclose(sum(weights.values()) / len(weights), 1.0)
+
+    for bad in (0.0, -0.1, float("nan")):
+        try:
+            importance_weights(manifest([("a", bad)], ["a"], [1], 10))
+        except ValueError as error:
+            assert "coreset/0/0" in str(error), error
+        else:
+            raise AssertionError(f"probability {bad} accepted")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path, out = os.path.join(tmp, "manifest.json"), os.path.join(tmp, "weights.json")
+        with open(path, "w") as f:
+            json.dump(tilted, f)
+        subprocess.run([sys.executable, os.path.join(here, "importance_weights.py"), path, out],
+                       check=True, stdout=subprocess.DEVNULL)
+        with open(out) as f:
+            assert json.load(f) == weights
+    print("test_importance_weights: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
