@@ -2,7 +2,7 @@
 """Checks scripts/importance_weights.py on made-up manifests: uniform p gives weight 1 for every
 sample, weights are 1 / (n_task p) normalized to mean 1 (n_task: real_samples split by the
 budgets), a probability of 0 is refused, and the command writes the JSON ftncfm_train reads.
-Usage: test_importance_weights.py (exit 0 when every check holds)"""
+Usage: test_importance_weights.py [JUNIT_XML]"""
 import json
 import math
 import os
@@ -13,6 +13,7 @@ import tempfile
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
 from importance_weights import importance_weights  # noqa: E402
+from junit import report_check  # noqa: E402
 
 
 def manifest(samples, tasks, budgets, real):
@@ -58,4 +59,10 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        main()
+        found = []
+    except AssertionError as error:  # each check is an assert; the first that fails is reported
+        found = [f"a check failed: {error!r}"]
+    sys.exit(report_check("importance_weights", "weights", found,
+                          sys.argv[1] if len(sys.argv) > 1 else None))

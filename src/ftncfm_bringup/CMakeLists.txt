@@ -112,6 +112,10 @@ if(CATKIN_ENABLE_TESTING)
   set(tables_rows_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-tables_rows.xml)
   catkin_run_tests_target(tables tables_rows tables-tables_rows.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_tables_rows.py ${tables_rows_result}")
+  # Importance weights 1 / (n p) of a coreset for ftncfm_train --sample-weights (lab log entry 7).
+  set(importance_weights_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-importance_weights.xml)
+  catkin_run_tests_target(tables importance_weights tables-importance_weights.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_importance_weights.py ${importance_weights_result}")
   # Phase-balanced weights of the lab's coreset attempts (docs/lab-log.md entry 5).
   set(phase_balance_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-phase_balance.xml)
   catkin_run_tests_target(tables phase_balance tables-phase_balance.xml
