@@ -92,37 +92,32 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_embedding_node ftncfm_embedding_ros)
   add_rostest(test/plotting.test)
 
+  # A check in scripts/ that `make test` runs: TYPE NAME SCRIPT [ARGS...]; the script gets the path
+  # of its JUnit result last and writes it (scripts/junit.py).
+  function(ftncfm_script_check type name script)
+    string(REPLACE ";" " " args "${ARGN}")
+    set(result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/${type}-${name}.xml)
+    catkin_run_tests_target(${type} ${name} ${type}-${name}.xml
+      COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/${script} ${args} ${result}")
+  endfunction()
+
   # The workspace's layering: every package depends only on packages above it (no cycles).
-  set(layers_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/layers-package_layers.xml)
-  catkin_run_tests_target(layers package_layers layers-package_layers.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/check_package_layers.py ${PROJECT_SOURCE_DIR}/.. ${layers_result}")
+  ftncfm_script_check(layers package_layers check_package_layers.py ${PROJECT_SOURCE_DIR}/..)
 
   # The training node's YAML defaults equal the recipe of record (docs/results/full_data.json).
-  set(recipe_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/recipe-node_defaults.xml)
-  catkin_run_tests_target(recipe node_defaults recipe-node_defaults.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/check_recipe.py ${PROJECT_SOURCE_DIR}/../../docs/results/full_data.json ${PROJECT_SOURCE_DIR}/../ftncfm_models/config/train.yaml ${recipe_result}")
+  ftncfm_script_check(recipe node_defaults check_recipe.py
+    ${PROJECT_SOURCE_DIR}/../../docs/results/full_data.json
+    ${PROJECT_SOURCE_DIR}/../ftncfm_models/config/train.yaml)
 
   # The tables' statistics (paired t-test, McNemar) against independently computed values (issue 14).
-  set(table_stats_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-table_stats.xml)
-  catkin_run_tests_target(tables table_stats tables-table_stats.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_table_stats.py ${table_stats_result}")
-  set(tables_report_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-tables_report.xml)
-  catkin_run_tests_target(tables tables_report tables-tables_report.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_tables_report.py ${tables_report_result}")
-  set(tables_rows_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-tables_rows.xml)
-  catkin_run_tests_target(tables tables_rows tables-tables_rows.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_tables_rows.py ${tables_rows_result}")
+  ftncfm_script_check(tables table_stats test_table_stats.py)
+  ftncfm_script_check(tables tables_report test_tables_report.py)
+  ftncfm_script_check(tables tables_rows test_tables_rows.py)
   # Importance weights 1 / (n p) of a coreset for ftncfm_train --sample-weights (lab log entry 7).
-  set(importance_weights_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-importance_weights.xml)
-  catkin_run_tests_target(tables importance_weights tables-importance_weights.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_importance_weights.py ${importance_weights_result}")
+  ftncfm_script_check(tables importance_weights test_importance_weights.py)
   # Phase-balanced weights of the lab's coreset attempts (docs/lab-log.md entry 5).
-  set(phase_balance_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tables-phase_balance.xml)
-  catkin_run_tests_target(tables phase_balance tables-phase_balance.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/test_phase_balance.py ${phase_balance_result}")
+  ftncfm_script_check(tables phase_balance test_phase_balance.py)
 
   # Every tool of the workspace answers --help with its usage, exit 0, and writes nothing (issue 16).
-  set(tool_help_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/tools-tool_help.xml)
-  catkin_run_tests_target(tools tool_help tools-tool_help.xml
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/../../scripts/check_tool_help.py ${CATKIN_DEVEL_PREFIX}/lib ${PROJECT_SOURCE_DIR}/.. ${tool_help_result}")
+  ftncfm_script_check(tools tool_help check_tool_help.py ${CATKIN_DEVEL_PREFIX}/lib ${PROJECT_SOURCE_DIR}/..)
 endif()
