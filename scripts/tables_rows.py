@@ -20,7 +20,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tables_report import load_json  # noqa: E402
+from tables_report import load_json, outcomes  # noqa: E402
 
 
 def write_json(path, doc, indent=1):
@@ -44,14 +44,14 @@ def read_lines(path):
 
 
 def pack(episodes):
-    first = min(seed for (_, seed) in episodes)
-    doc = {"first_eval_seed": first, "by_task": {}, "steps": {}}
-    for task in sorted({t for (t, _) in episodes}):
-        seeds = sorted(s for (t, s) in episodes if t == task)
-        if seeds != list(range(first, first + len(seeds))):
-            raise ValueError(f"task {task}: evaluation seeds are not {first}, {first + 1}, ...")
-        doc["by_task"][task] = "".join("1" if episodes[(task, s)]["success"] else "0" for s in seeds)
-        doc["steps"][task] = [episodes[(task, s)]["steps"] for s in seeds]
+    """tables_report's outcomes (the 0/1 strings) plus every episode's steps and the policy."""
+    doc = outcomes({key: e["success"] for key, e in episodes.items()})
+    if "eval_seeds" in doc:
+        raise ValueError(f"evaluation seeds are not {doc['first_eval_seed']}, +1, ... for "
+                         f"{sorted(doc['eval_seeds'])}")
+    first = doc["first_eval_seed"]
+    doc["steps"] = {task: [episodes[(task, first + i)]["steps"] for i in range(len(bits))]
+                    for task, bits in doc["by_task"].items()}
     labels = {(e["policy"], e.get("policy_id", "")) for e in episodes.values()}
     if len(labels) != 1:
         raise ValueError(f"episodes of more than one policy: {sorted(labels)}")
