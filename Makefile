@@ -16,7 +16,7 @@ CATKIN_ARGS = --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(CURDIR)/$(DEVEL_DIR) 
   -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES='$(PACKAGES)' -j$(JOBS)
 
-.PHONY: setup build demo test check-install bench baseline tables fuzz lint format clean
+.PHONY: setup build demo test check-install bench baseline tables pipeline-time fuzz lint format clean
 setup:
 	@bash scripts/setup.sh
 
@@ -48,6 +48,11 @@ baseline: build
 # docs/results/tables.json, the tables in docs/results.md, plots in docs/images (docs/tables.md).
 tables: build
 	@bash scripts/with-ros.sh bash scripts/tables.sh
+
+# Issue 16's end-to-end budget: distill.launch on the benchmark set, the 5 % coreset then the
+# full-data policy (about 1 h on 2 cores, alone): docs/results/pipeline_time.{json,md}.
+pipeline-time: build
+	@bash scripts/with-ros.sh bash scripts/pipeline_time.sh
 
 # libFuzzer (Debian's clang) over ingest's message decoding for FUZZ_SECONDS (default 300);
 # `make test` runs the bounded seeded version (docs/reliability.md).

@@ -142,8 +142,10 @@ void PipelineRunner::stage(const std::string& name, const StageKey& key,
       status_.failed(err.what());
       throw;
     }
-    writeStageRecord(layout_.record(name), recordOutputs(key, outputs()));
-    announce(name, "done in " + seconds((ros::WallTime::now() - started).toSec()));
+    StageRecord record = recordOutputs(key, outputs());
+    record.seconds = (ros::WallTime::now() - started).toSec();
+    writeStageRecord(layout_.record(name), record);
+    announce(name, "done in " + seconds(record.seconds));
     outcome_.stages_run.insert(name);
   }
   ++stage_index_;

@@ -46,10 +46,11 @@ StageRecord recordOutputs(const StageKey& key, const std::vector<std::string>& o
 }
 
 void writeStageRecord(const std::string& record_path, const StageRecord& record) {
-  const Json json = {{"stage", record.key.stage},
-                     {"inputs", record.key.inputs},
-                     {"settings", record.key.settings},
-                     {"outputs", record.outputs}};
+  Json json = {{"stage", record.key.stage},
+               {"inputs", record.key.inputs},
+               {"settings", record.key.settings},
+               {"outputs", record.outputs}};
+  if (record.seconds >= 0) json["seconds"] = record.seconds;
   const std::string tmp = record_path + ".tmp";
   {
     std::ofstream out(tmp);
@@ -84,6 +85,17 @@ std::string whyNotCurrent(const std::string& record_path, const StageKey& key) {
     if (fileChecksum(path) != checksum) return "output " + path + " changed since it was written";
   }
   return "";
+}
+
+double recordedSeconds(const std::string& record_path) {
+  std::ifstream in(record_path);
+  if (!in) return -1;
+  try {
+    const Json json = Json::parse(in);
+    return json.contains("seconds") ? json.at("seconds").get<double>() : -1;
+  } catch (const std::exception&) {
+    return -1;
+  }
 }
 
 }  // namespace ftncfm::bringup

@@ -46,6 +46,22 @@ TEST(StageRecord, CurrentOnlyWithTheSameKeyAndUnchangedOutputs) {
   EXPECT_NE(whyNotCurrent(record, distillKey("0.05")).find("unreadable"), std::string::npos);
 }
 
+TEST(StageRecord, SecondsAreKeptButDoNotMakeAStageStale) {
+  test::TempDir tmp("stage_record_seconds", test::TempDir::kPerTest);
+  const std::string output = tmp.file("guide.ckpt"), record = tmp.file("guide.json");
+  writeFile(output, "weights");
+  StageRecord unmeasured = recordOutputs(distillKey("0.05"), {output});
+  writeStageRecord(record, unmeasured);
+  EXPECT_LT(recordedSeconds(record), 0);
+
+  StageRecord measured = unmeasured;
+  measured.seconds = 352.25;
+  writeStageRecord(record, measured);
+  EXPECT_DOUBLE_EQ(recordedSeconds(record), 352.25);
+  EXPECT_EQ(whyNotCurrent(record, distillKey("0.05")), "");
+  EXPECT_LT(recordedSeconds(tmp.file("absent.json")), 0);
+}
+
 TEST(StageRecord, AnOutputThatWasNotWrittenIsAnError) {
   test::TempDir tmp("stage_record_missing", test::TempDir::kPerTest);
   EXPECT_THROW(recordOutputs(distillKey("0.05"), {tmp.file("never.bag")}), std::runtime_error);

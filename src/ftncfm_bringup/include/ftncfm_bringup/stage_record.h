@@ -23,17 +23,24 @@ struct StageKey {
 struct StageRecord {
   StageKey key;
   std::map<std::string, std::string> outputs;  // path -> checksum
+  // Wall seconds the stage's work took, for the time budget (scripts/pipeline_time.py); not part of
+  // what makes a stage current. Negative: not measured (then not written).
+  double seconds = -1;
 };
 
 // Reads each output's checksum; throws std::runtime_error naming a missing output.
 StageRecord recordOutputs(const StageKey& key, const std::vector<std::string>& output_paths);
 
-// Writes the record as JSON (a temporary beside it, then rename); throws naming the file.
+// Writes the record as JSON (a temporary beside it, then rename), `seconds` when measured; throws
+// naming the file.
 void writeStageRecord(const std::string& record_path, const StageRecord& record);
 
 // Empty when the stage is current: the record exists, parses, has this key, and every recorded
 // output exists with its checksum. Otherwise why not, in words ("no record", "settings differ:
 // ratio 0.05 -> 0.1", "output X changed"), for the log.
 std::string whyNotCurrent(const std::string& record_path, const StageKey& key);
+
+// The seconds a record holds; negative when it has none or cannot be read.
+double recordedSeconds(const std::string& record_path);
 
 }  // namespace ftncfm::bringup

@@ -1,0 +1,191 @@
+#!/usr/bin/env python3
+"""The end-to-end time budget of issue 16 from one distill.launch run (scripts/pipeline_time.sh):
+every stage's wall seconds as pipeline_node recorded them in OUTPUT_DIR/stages/<stage>.json, s_val
+and scoring split by stage 1's own timing in influence.json, and the full-data training of the
+same run (trained last, after every coreset stage, so nothing of ours ran beside it).
+
+  pipeline_time.py OUTPUT_DIR [--load LOAD_LOG] [--json PATH] [--table PATH] [--command TEXT]
+
+LOAD_LOG: lines "unix_time load_average_1min" sampled during the run; each stage gets the median
+and maximum of the samples inside its window (record mtime - seconds .. record mtime).
+Writes the JSON (keys of issue 16: full_train_seconds, stages, end_to_end_seconds, ratio) and a
+markdown table; exits 1 naming what is missing when a stage has no measured seconds."""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+
+# The budget's stages (issue 16) and the pipeline stages each is made of; s_val and scoring
+# share pipeline stage "influence" and are split by influence.json.
+BUDGET = ("ingest", "guide", "s_val", "scoring", "counterexamples", "distill", "coreset_train")
+PIPELINE_STAGES = {"ingest": ["ingest"], "guide": ["guide"], "counterexamples": ["counterexamples"],
+                   "distill": ["distill"], "coreset_train": ["coreset_ingest", "train_coreset"]}
+GOAL_RATIO = 0.20
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def stage_window(out_dir, stage):
+    """(seconds, end unix time) of a pipeline stage's record; raises naming what is missing."""
+    path = os.path.join(out_dir, "stages", stage + ".json")
+    if not os.path.exists(path):
+        raise ValueError(f"no stage record {path}: the stage did not run")
+    record = read_json(path)
+    if "seconds" not in record:
+        raise ValueError(f"{path} has no seconds (written by a pipeline_node before they were "
+                         "recorded, or the stage was skipped as current): rerun into an empty "
+                         "output_dir")
+    return float(record["seconds"]), os.path.getmtime(path)
+
+
+def influence_split(out_dir, influence_seconds):
+    """s_val seconds (all tasks; batched: one shared solve) and scoring seconds (the rest of the
+    influence stage: loading, scoring every sample, the records)."""
+    doc = read_json(os.path.join(out_dir, "influence.json"))
+    task_seconds = [float(t["seconds"]) for t in doc["tasks"]]
+    s_val = max(task_seconds) if doc.get("batch_tasks") else sum(task_seconds)
+    return s_val, influence_seconds - s_val, doc
+
+
+def load_samples(path):
+    samples = []
+    if path and os.path.exists(path):
+        with open(path) as f:
+            for line in f:
+                parts = line.split()
+                if len(parts) == 2:
+                    samples.append((float(parts[0]), float(parts[1])))
+    return samples
+
+
+def load_in(samples, begin, end):
+    inside = [load for t, load in samples if begin <= t <= end]
+    if not inside:
+        return None
+    return {"median": statistics.median(inside), "max": max(inside), "samples": len(inside)}
+
+
+def commit_of(root):
+    try:
+        return subprocess.run(["git", "-C", root, "rev-parse", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def summarize(out_dir, load_log=None, command=""):
+    """The pipeline_time.json document of the run in out_dir."""
+    samples = load_samples(load_log)
+    windows = {}
+    for stage in ["ingest", "guide", "influence", "counterexamples", "distill", "coreset_ingest",
+                  "train_coreset", "train_full"]:
+        windows[stage] = stage_window(out_dir, stage)
+    s_val, scoring, influence = influence_split(out_dir, windows["influence"][0])
+    stages = {name: sum(windows[s][0] for s in parts) for name, parts in PIPELINE_STAGES.items()}
+    stages["s_val"] = s_val
+    stages["scoring"] = scoring
+    stages = {name: stages[name] for name in BUDGET}
+    end_to_end = sum(stages.values())
+    full = windows["train_full"][0]
+    coreset_training = read_json(os.path.join(out_dir, "policies", "coreset.ckpt.train.json"))
+    full_training = read_json(os.path.join(out_dir, "policies", "full_data.ckpt.train.json"))
+    guide_training = read_json(os.path.join(out_dir, "guide.ckpt.train.json"))
+    manifest = read_json(os.path.join(out_dir, "coreset", "manifest.json"))
+    loads = {stage: load_in(samples, end - seconds, end) for stage, (seconds, end) in windows.items()}
+    largest = max(stages, key=stages.get)
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    return {
+        "full_train_seconds": full,
+        "stages": stages,
+        "end_to_end_seconds": end_to_end,
+        "ratio": end_to_end / full,
+        "goal": {"ratio_at_most": GOAL_RATIO, "met": end_to_end / full <= GOAL_RATIO},
+        "largest_stage": largest,
+        "largest_stage_fraction_of_full": stages[largest] / full,
+        "pipeline_stage_seconds": {stage: seconds for stage, (seconds, _) in windows.items()},
+        "trainings": {
+            "guide": {k: guide_training[k] for k in ("steps", "seconds", "stop_reason")},
+            "coreset": {k: coreset_training[k] for k in ("steps", "seconds", "stop_reason",
+                                                          "train_samples")},
+            "full_data": {k: full_training[k] for k in ("steps", "seconds", "stop_reason",
+                                                        "train_samples")},
+        },
+        "influence": {"scoring_method": influence.get("scoring_method"),
+                      "batch_tasks": influence.get("batch_tasks"),
+                      "tasks": len(influence["tasks"]),
+                      "repeats": influence.get("lissa", {}).get("repeats"),
+                      "depth": influence.get("lissa", {}).get("depth"),
+                      "seconds": influence.get("seconds")},
+        "coreset": {"ratio": manifest["ratio"], "method": manifest["method"],
+                    "synthetic_samples": manifest["sample_count"],
+                    "real_samples": manifest["real_samples"], "status": manifest["status"],
+                    "iterations": manifest["iterations"]},
+        "load_average_1min": loads,
+        "dataset_id": full_training.get("dataset_id"),
+        "output_dir": os.path.abspath(out_dir),
+        "command": command,
+        "commit": commit_of(root),
+    }
+
+
+def table(doc):
+    full = doc["full_train_seconds"]
+    lines = ["| stage | seconds | fraction of full-data training | load (median, max) |",
+             "| --- | ---: | ---: | --- |"]
+    windows = {"ingest": "ingest", "guide": "guide", "s_val": "influence", "scoring": "influence",
+               "counterexamples": "counterexamples", "distill": "distill",
+               "coreset_train": "train_coreset"}
+    for name, seconds in doc["stages"].items():
+        load = doc["load_average_1min"].get(windows[name])
+        load_text = f"{load['median']:.1f}, {load['max']:.1f}" if load else "-"
+        lines.append(f"| {name} | {seconds:.1f} | {seconds / full:.3f} | {load_text} |")
+    load = doc["load_average_1min"].get("train_full")
+    load_text = f"{load['median']:.1f}, {load['max']:.1f}" if load else "-"
+    lines.append(f"| **end to end** | **{doc['end_to_end_seconds']:.1f}** | **{doc['ratio']:.3f}** "
+                 f"| |")
+    lines.append(f"| full-data training (alone) | {full:.1f} | 1.000 | {load_text} |")
+    t = doc["trainings"]
+    lines.append("")
+    lines.append(f"Coreset training: {t['coreset']['steps']} steps ({t['coreset']['stop_reason']}) "
+                 f"on {t['coreset']['train_samples']} samples; full data: {t['full_data']['steps']} "
+                 f"steps ({t['full_data']['stop_reason']}) on {t['full_data']['train_samples']}. "
+                 f"Goal ratio <= {GOAL_RATIO}: {'met' if doc['goal']['met'] else 'missed'}; "
+                 f"largest stage {doc['largest_stage']}. Data set {doc['dataset_id']}, "
+                 f"commit {doc['commit'][:7]}.")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("output_dir")
+    parser.add_argument("--load", help="load-average log of the run")
+    parser.add_argument("--json", help="write the JSON here (default: print it)")
+    parser.add_argument("--table", help="write the markdown table here")
+    parser.add_argument("--command", default="", help="the command that made the run (recorded)")
+    args = parser.parse_args(argv)
+    try:
+        doc = summarize(args.output_dir, args.load, args.command)
+    except (ValueError, OSError, KeyError) as err:
+        print(f"pipeline_time: {err}", file=sys.stderr)
+        return 1
+    text = json.dumps(doc, indent=2, sort_keys=False) + "\n"
+    if args.json:
+        with open(args.json + ".tmp", "w") as f:
+            f.write(text)
+        os.replace(args.json + ".tmp", args.json)
+    else:
+        sys.stdout.write(text)
+    if args.table:
+        with open(args.table, "w") as f:
+            f.write(table(doc))
+    print(table(doc), file=sys.stderr if not args.json else sys.stdout)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
