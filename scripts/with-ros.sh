@@ -4,6 +4,10 @@
 set -eo pipefail
 export PYENV_VERSION=system
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
+# A master started from here (roslaunch, rostest) and every node listen on loopback only unless told
+# otherwise: set ROS_IP or ROS_HOSTNAME to this machine's address to spread nodes over machines
+# (docs/machines.md). rosmaster and roscpp bind 127.0.0.1 when the host is named localhost.
+if [ -z "${ROS_IP:-}" ] && [ -z "${ROS_HOSTNAME:-}" ]; then export ROS_HOSTNAME=localhost; fi
 devel="${ROS_DEVEL_DIR:-$(pwd)/devel}"
 command=("$@")
 # setup.bash hands its own arguments to catkin's _setup_util.py: source it with none, or a

@@ -118,6 +118,14 @@ if(CATKIN_ENABLE_TESTING)
   # Phase-balanced weights of the lab's coreset attempts (docs/lab-log.md entry 5).
   ftncfm_script_check(tables phase_balance test_phase_balance.py)
 
+  # The end-to-end time budget's accounting from the stage records (issue 16, make pipeline-time).
+  ftncfm_script_check(speed pipeline_time test_pipeline_time.py)
+
+  # Issue 15 item 7: a master started through scripts/with-ros.sh listens on loopback only.
+  ftncfm_script_check(network loopback_master check_loopback_master.py ${PROJECT_SOURCE_DIR}/../..)
+  # No library, node or tool source calls a shell: child processes get an argument vector.
+  ftncfm_script_check(network no_shell check_no_shell.py ${PROJECT_SOURCE_DIR}/..)
+
   # Every tool of the workspace answers --help with its usage, exit 0, and writes nothing (issue 16).
   ftncfm_script_check(tools tool_help check_tool_help.py ${CATKIN_DEVEL_PREFIX}/lib ${PROJECT_SOURCE_DIR}/..)
 endif()
