@@ -5,6 +5,7 @@ and scoring split by stage 1's own timing in influence.json, and the full-data t
 same run (trained last, after every coreset stage, so nothing of ours ran beside it).
 
   pipeline_time.py OUTPUT_DIR [--load LOAD_LOG] [--json PATH] [--table PATH] [--command TEXT]
+                   [--commit SHA]
 
 LOAD_LOG: lines "unix_time load_average_1min" sampled during the run; each stage gets the median
 and maximum of the samples inside its window (record mtime - seconds .. record mtime).
@@ -13,6 +14,7 @@ markdown table; exits 1 naming what is missing when a stage has no measured seco
 import argparse
 import json
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -70,6 +72,49 @@ def load_in(samples, begin, end):
     return {"median": statistics.median(inside), "max": max(inside), "samples": len(inside)}
 
 
+def yaml_number(path, key):
+    """A top-level `key: number` of one of the workspace's YAMLs (None when absent)."""
+    try:
+        with open(path) as f:
+            for line in f:
+                found = re.match(rf"{key}:\s*([0-9.]+)", line)
+                if found:
+                    return float(found.group(1))
+    except OSError:
+        pass
+    return None
+
+
+def launch_default(path, arg):
+    """The default of one <arg> of a launch file (None when absent)."""
+    try:
+        found = re.search(rf'<arg name="{arg}" default="([^"]*)"', open(path).read())
+    except OSError:
+        return None
+    return found.group(1) if found else None
+
+
+def conditions(root, influence):
+    """What the stages ran with: threads per node (distill.launch's `threads`), the influence
+    workers that scored (from the shards), the step caps (pipeline.yaml's downstream cap, 0 = the
+    training node's max_steps), the machine's cores."""
+    bringup = os.path.join(root, "src", "ftncfm_bringup")
+    node_cap = yaml_number(os.path.join(root, "src", "ftncfm_models", "config", "train.yaml"),
+                           "max_steps")
+    downstream_cap = yaml_number(os.path.join(bringup, "config", "pipeline.yaml"),
+                                 "downstream_max_steps")
+    threads = launch_default(os.path.join(bringup, "launch", "distill.launch"), "threads")
+    return {
+        "torch_threads_per_node": int(threads) if threads and threads.isdigit() else threads,
+        "influence_workers": sorted({s["scored_by"] for s in influence.get("shards", [])}),
+        "coreset_step_cap": int(downstream_cap or node_cap or 0),
+        "full_step_cap": int(node_cap or 0),
+        "cores": os.cpu_count(),
+        "note": "one distill.launch run, stages one after another; the full-data training ran "
+                "last, after every coreset stage, with nothing else of ours on the machine",
+    }
+
+
 def commit_of(root):
     try:
         return subprocess.run(["git", "-C", root, "rev-parse", "HEAD"], capture_output=True,
@@ -78,7 +123,7 @@ def commit_of(root):
         return "unknown"
 
 
-def summarize(out_dir, load_log=None, command=""):
+def summarize(out_dir, load_log=None, command="", commit=None):
     """The pipeline_time.json document of the run in out_dir."""
     samples = load_samples(load_log)
     windows = {}
@@ -125,11 +170,12 @@ def summarize(out_dir, load_log=None, command=""):
                     "synthetic_samples": manifest["sample_count"],
                     "real_samples": manifest["real_samples"], "status": manifest["status"],
                     "iterations": manifest["iterations"]},
+        "conditions": conditions(root, influence),
         "load_average_1min": loads,
         "dataset_id": full_training.get("dataset_id"),
         "output_dir": os.path.abspath(out_dir),
         "command": command,
-        "commit": commit_of(root),
+        "commit": commit or commit_of(root),
     }
 
 
@@ -151,9 +197,13 @@ def table(doc):
     lines.append(f"| full-data training (alone) | {full:.1f} | 1.000 | {load_text} |")
     t = doc["trainings"]
     lines.append("")
-    lines.append(f"Coreset training: {t['coreset']['steps']} steps ({t['coreset']['stop_reason']}) "
+    c = doc["conditions"]
+    lines.append(f"Coreset training: {t['coreset']['steps']} steps ({t['coreset']['stop_reason']}, "
+                 f"cap {c['coreset_step_cap']}) "
                  f"on {t['coreset']['train_samples']} samples; full data: {t['full_data']['steps']} "
-                 f"steps ({t['full_data']['stop_reason']}) on {t['full_data']['train_samples']}. "
+                 f"steps ({t['full_data']['stop_reason']}) on {t['full_data']['train_samples']}; "
+                 f"{c['torch_threads_per_node']} torch thread per node, "
+                 f"{len(c['influence_workers'])} influence workers, {c['cores']} cores. "
                  f"Goal ratio <= {GOAL_RATIO}: {'met' if doc['goal']['met'] else 'missed'}; "
                  f"largest stage {doc['largest_stage']}. Data set {doc['dataset_id']}, "
                  f"commit {doc['commit'][:7]}.")
@@ -167,9 +217,10 @@ def main(argv):
     parser.add_argument("--json", help="write the JSON here (default: print it)")
     parser.add_argument("--table", help="write the markdown table here")
     parser.add_argument("--command", default="", help="the command that made the run (recorded)")
+    parser.add_argument("--commit", help="the commit the run was made at (default: HEAD now)")
     args = parser.parse_args(argv)
     try:
-        doc = summarize(args.output_dir, args.load, args.command)
+        doc = summarize(args.output_dir, args.load, args.command, args.commit)
     except (ValueError, OSError, KeyError) as err:
         print(f"pipeline_time: {err}", file=sys.stderr)
         return 1

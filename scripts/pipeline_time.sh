@@ -23,6 +23,8 @@ export ROS_HOSTNAME="${ROS_HOSTNAME:-localhost}"  # the master and the nodes bin
 export ROS_HOME="${ROS_HOME:-$out/ros_home}"
 mkdir -p "$out" "$ROS_HOME"
 log() { echo "[pipeline-time] $(date +%H:%M:%S) $*"; }
+commit="$(git -C "$root" rev-parse HEAD 2>/dev/null || echo unknown)"
+git -C "$root" diff --quiet HEAD 2>/dev/null || commit="$commit+dirty"
 
 log "benchmark demonstrations -> $out/benchmark"
 "$bin/ftncfm_sim/ftncfm_record" --set benchmark --dir "$out/benchmark"
@@ -39,5 +41,5 @@ roslaunch ftncfm_bringup distill.launch bags:="[$out/benchmark]" output_dir:="$o
 kill "$sampler" 2>/dev/null || true
 
 /usr/bin/python3 "$root/scripts/pipeline_time.py" "$out/pipeline" --load "$out/load.txt" \
-  --json "$json" --table "$table" --command "make pipeline-time ($command)"
+  --json "$json" --table "$table" --command "make pipeline-time ($command)" --commit "$commit"
 log "wrote $json and $table"
