@@ -92,8 +92,9 @@ if(CATKIN_ENABLE_TESTING)
   # ingest_node's job refusing an unwritable cache_path.
   catkin_add_gtest(test_ingest_cli test/test_ingest_cli.cpp)
   target_link_libraries(test_ingest_cli ftncfm_ingest_ros gtest_main)
-  target_compile_definitions(test_ingest_cli PRIVATE INGEST_CLI="$<TARGET_FILE:ftncfm_ingest_cli>")
-  add_dependencies(test_ingest_cli ftncfm_ingest_cli)
+  target_compile_definitions(test_ingest_cli PRIVATE INGEST_CLI="$<TARGET_FILE:ftncfm_ingest_cli>"
+                             INGEST_BENCH="$<TARGET_FILE:ingest_bench>")
+  add_dependencies(test_ingest_cli ftncfm_ingest_cli ingest_bench)
   # The ROS master restarted under an idle ingest_node: its own master and node (own_master.h).
   catkin_add_gtest(test_ingest_master_restart test/test_ingest_master_restart.cpp)
   target_link_libraries(test_ingest_master_restart ftncfm_ingest_ros)

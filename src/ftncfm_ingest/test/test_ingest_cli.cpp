@@ -169,6 +169,34 @@ TEST_F(IngestCliTest, KilledMidIngestTheSameCommandGivesTheSameCache) {
 
 // The node's goals and its run-once mode go through ingestToCache: a cache_path that cannot be
 // written is refused naming it before any bag is opened (here the bags do not even exist).
+// ingest_bench makes its bag folder (`make bench`'s default /tmp/ftncfm_bench did not exist on a
+// fresh machine: "Error opening file: .../ftncfm_ingest_bench_PID.bag", exit 1), and names one it
+// cannot make before any bag is written.
+TEST(IngestBench, MakesItsBagFolderAndNamesOneItCannotMake) {
+  test::TempDir tmp("ingest_bench_dir", test::TempDir::kPerTest);
+  const auto run = [&](const std::string& dir, const std::string& out) {
+    const std::string log = tmp.file("bench.log");
+    const std::string command = std::string(INGEST_BENCH) +
+                                " --sizes 0.002 --compressed-sizes 0 --width 32 --height 24 --dir '" +
+                                dir + "' --out '" + out + "' > '" + log + "' 2>&1";
+    const int raw = std::system(command.c_str());
+    return std::pair{WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw), bytesOf(log)};
+  };
+  const std::string out = tmp.file("results/ingest_bench.json");
+  const auto [status, text] = run(tmp.file("not/yet/made"), out);
+  EXPECT_EQ(status, 0) << text;
+  EXPECT_TRUE(fs::is_directory(tmp.file("not/yet/made")));
+  EXPECT_NE(bytesOf(out).find("\"mb_per_second\""), std::string::npos) << text;
+
+  std::ofstream(tmp.file("a_file")) << "x";
+  const auto [refused, reason] = run(tmp.file("a_file/bags"), tmp.file("other.json"));
+  EXPECT_EQ(refused, 1) << reason;
+  EXPECT_NE(reason.find("ingest_bench: cannot make the bag folder --dir " + tmp.file("a_file/bags")),
+            std::string::npos)
+      << reason;
+  EXPECT_FALSE(fs::exists(tmp.file("other.json")));
+}
+
 TEST(IngestNodeJob, AnUnwritableCachePathIsRefusedBeforeTheBags) {
   test::TempDir dir("ingest_node_job");
   std::ofstream(dir.file("a_file")) << "x";

@@ -181,6 +181,15 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
+    // The bags' folder is made here (the default BENCH_DIR of `make bench` does not exist on a
+    // fresh machine); one that cannot be made is an error naming it, before any work.
+    std::error_code dir_error;
+    fs::create_directories(dir, dir_error);
+    if (dir_error || !fs::is_directory(dir)) {
+      std::cerr << "ingest_bench: cannot make the bag folder --dir " << dir << ": "
+                << (dir_error ? dir_error.message() : "not a folder") << "\n";
+      return 1;
+    }
     nlohmann::json doc = {{"train_samples_per_second", nullptr}};
     if (std::ifstream existing(out); existing) {
       try {
