@@ -16,7 +16,7 @@ CATKIN_ARGS = --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(CURDIR)/$(DEVEL_DIR) 
   -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES='$(PACKAGES)' -j$(JOBS)
 
-.PHONY: setup build demo test check-install bench baseline tables pipeline-time fuzz lint format clean
+.PHONY: setup build demo test check-install bench baseline tables pipeline-time scaling fuzz lint format clean
 setup:
 	@bash scripts/setup.sh
 
@@ -53,6 +53,11 @@ tables: build
 # full-data policy (about 1 h on 2 cores, alone): docs/results/pipeline_time.{json,md}.
 pipeline-time: build
 	@bash scripts/with-ros.sh bash scripts/pipeline_time.sh
+
+# How each stage's cost grows: the same pipeline (no full-data training) at 1x, 2x and 4x the
+# benchmark's episodes (hours on 2 cores, resumable): docs/results/scaling.{json,md}.
+scaling: build
+	@bash scripts/with-ros.sh bash scripts/scaling.sh
 
 # libFuzzer (Debian's clang) over ingest's message decoding for FUZZ_SECONDS (default 300);
 # `make test` runs the bounded seeded version (docs/reliability.md).

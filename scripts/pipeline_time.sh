@@ -3,18 +3,23 @@
 # budget stage: the user's bags exist already), runs `roslaunch ftncfm_bringup distill.launch` on
 # it with config/pipeline_time.yaml (the 5 % coreset, then the full-data policy, every stage the way
 # distill.launch runs it, one torch thread per node, K = 2 influence workers), samples the load
-# average every 10 s, and writes docs/results/pipeline_time.json and docs/results/pipeline_time.md
-# (scripts/pipeline_time.py). Run it with nothing else on the machine: the full-data training is
-# the denominator and must be timed alone. A rerun into the same OUT skips the current stages and
-# keeps their recorded seconds; start from an empty OUT for a new measurement.
+# average every 10 s and every node's resident memory every 2 s, and writes
+# docs/results/pipeline_time.json and docs/results/pipeline_time.md (scripts/pipeline_time.py).
+# Run it with nothing else on the machine: the full-data training is the denominator and must be
+# timed alone. A rerun into the same OUT skips the current stages and keeps their recorded
+# seconds; start from an empty OUT for a new measurement. `make scaling` (scripts/scaling.sh) runs
+# it at 1x, 2x and 4x the benchmark's episodes.
 # Environment: OUT (default data/pipeline_time), PIPELINE_TIME_PORT (default 11398),
-# JSON / TABLE (default docs/results/pipeline_time.{json,md}).
+# JSON / TABLE (default docs/results/pipeline_time.{json,md}), EPISODES (per task, default the
+# benchmark set's 200: more are new seeds), FULL_DATA (default true; false: no full-data training,
+# no ratio).
 set -eo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 out="$(realpath -m "${OUT:-data/pipeline_time}")"
 json="${JSON:-$root/docs/results/pipeline_time.json}"
 table="${TABLE:-$root/docs/results/pipeline_time.md}"
+full_data="${FULL_DATA:-true}"
 bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 export ROSCONSOLE_STDOUT_LINE_BUFFERED=1
@@ -27,19 +32,44 @@ commit="$(git -C "$root" rev-parse HEAD 2>/dev/null || echo unknown)"
 git -C "$root" diff --quiet HEAD 2>/dev/null || commit="$commit+dirty"
 
 log "benchmark demonstrations -> $out/benchmark"
-"$bin/ftncfm_sim/ftncfm_record" --set benchmark --dir "$out/benchmark"
+episodes=()
+[ -n "${EPISODES:-}" ] && episodes=(--episodes "$EPISODES")
+"$bin/ftncfm_sim/ftncfm_record" --set benchmark "${episodes[@]}" --dir "$out/benchmark"
 
-( while true; do echo "$(date +%s.%N) $(cut -d' ' -f1 /proc/loadavg)"; sleep 10; done ) \
-  >>"$out/load.txt" &
+# Every ROS node's resident memory (its __name and VmRSS) every 2 s, the load every 10 s.
+sample_rss() {
+  local t p cmd name rss
+  t="$(date +%s.%N)"
+  for p in /proc/[0-9]*; do
+    cmd="$(tr '\0' ' ' <"$p/cmdline" 2>/dev/null)" || continue
+    case "$cmd" in *__name:=*) ;; *) continue ;; esac
+    name="${cmd##*__name:=}"
+    rss="$(awk '/^VmRSS/ {print $2}' "$p/status" 2>/dev/null)"
+    [ -n "$rss" ] && echo "$t ${name%% *} $rss"
+  done
+}
+( i=0; while true; do
+    sample_rss >>"$out/rss.txt"
+    [ $((i % 5)) = 0 ] && echo "$(date +%s.%N) $(cut -d' ' -f1 /proc/loadavg)" >>"$out/load.txt"
+    i=$((i + 1)); sleep 2
+  done ) &
 sampler=$!
 trap 'kill $sampler 2>/dev/null || true' EXIT
 
-command="roslaunch ftncfm_bringup distill.launch bags:=[$out/benchmark] output_dir:=$out/pipeline overrides:=src/ftncfm_bringup/config/pipeline_time.yaml"
+overrides="$root/src/ftncfm_bringup/config/pipeline_time.yaml"
+if [ "$full_data" != true ]; then
+  overrides="$out/overrides.yaml"
+  sed 's/^full_data: true /full_data: false/' "$root/src/ftncfm_bringup/config/pipeline_time.yaml" \
+    >"$overrides"
+  grep -q '^full_data: false' "$overrides" || { echo "no full_data line in pipeline_time.yaml" >&2; exit 1; }
+fi
+command="roslaunch ftncfm_bringup distill.launch bags:=[$out/benchmark] output_dir:=$out/pipeline overrides:=$overrides"
 log "$command"
 roslaunch ftncfm_bringup distill.launch bags:="[$out/benchmark]" output_dir:="$out/pipeline" \
-  exit_when_done:=true overrides:="$root/src/ftncfm_bringup/config/pipeline_time.yaml"
+  exit_when_done:=true overrides:="$overrides"
 kill "$sampler" 2>/dev/null || true
 
 /usr/bin/python3 "$root/scripts/pipeline_time.py" "$out/pipeline" --load "$out/load.txt" \
-  --json "$json" --table "$table" --command "make pipeline-time ($command)" --commit "$commit"
+  --rss "$out/rss.txt" --json "$json" --table "$table" --commit "$commit" \
+  --command "$([ -n "${EPISODES:-}" ] && echo "EPISODES=$EPISODES ")FULL_DATA=$full_data make pipeline-time ($command)"
 log "wrote $json and $table"

@@ -2,8 +2,9 @@
 """Checks scripts/pipeline_time.py on a made-up pipeline output folder: the budget's stages come
 from the stage records (coreset_train = coreset_ingest + train_coreset), s_val is the batched
 solve's seconds and scoring the rest of the influence stage, the ratio is end to end over the
-full-data training, the load samples are assigned to the stage windows, and a record without
-seconds is an error naming the file.
+full-data training, the load and memory samples are assigned to the stage windows (peak RSS: the
+stage's nodes summed at one instant), a run without the full-data training has no ratio, and a
+record without seconds is an error naming the file.
 Usage: test_pipeline_time.py [JUNIT_XML]"""
 import json
 import os
@@ -24,9 +25,11 @@ def write(path, doc):
         json.dump(doc, f)
 
 
-def made_up(out, with_seconds=True):
+def made_up(out, with_seconds=True, with_full=True):
     end = 1_000_000.0
     for stage, seconds in SECONDS.items():
+        if stage == "train_full" and not with_full:
+            continue
         end += seconds
         record = {"stage": stage, "inputs": {}, "settings": {}, "outputs": {}}
         if with_seconds:
@@ -40,7 +43,8 @@ def made_up(out, with_seconds=True):
            "tasks": [{"task": "a", "seconds": 40.0}, {"task": "b", "seconds": 40.0}]})
     training = {"steps": 100, "seconds": 1.0, "stop_reason": "converged", "train_samples": 10,
                 "dataset_id": "0123456789abcdef"}
-    for name in ("policies/coreset.ckpt", "policies/full_data.ckpt", "guide.ckpt"):
+    for name in ("policies/coreset.ckpt", "guide.ckpt") + (("policies/full_data.ckpt",)
+                                                            if with_full else ()):
         write(os.path.join(out, name + ".train.json"), training)
     write(os.path.join(out, "coreset", "manifest.json"),
           {"ratio": 0.05, "method": "ftncfm", "sample_count": 2483, "real_samples": 49665,
@@ -48,13 +52,22 @@ def made_up(out, with_seconds=True):
     # One load sample inside guide's window (1,000,011 .. 1,000,361), one inside train_full's.
     with open(os.path.join(out, "load.txt"), "w") as f:
         f.write("1000100.0 2.5\n1003000.0 1.25\n")
+    # Resident memory: inside influence's window (1,000,361 .. 1,000,486) the coordinator and two
+    # workers at two instants (peak: the sum of one instant); train_node in guide's window; a
+    # node of no stage (rosout) ignored.
+    with open(os.path.join(out, "rss.txt"), "w") as f:
+        f.write("1000400.0 influence_coordinator 102400\n1000400.0 influence_worker_1 204800\n"
+                "1000400.0 influence_worker_2 204800\n1000450.0 influence_coordinator 409600\n"
+                "1000450.0 influence_worker_1 10240\n1000100.0 train_node 307200\n"
+                "1000100.0 rosout 999999\n")
 
 
 def problems():
     found = []
     with tempfile.TemporaryDirectory() as out:
         made_up(out)
-        doc = summarize(out, os.path.join(out, "load.txt"), "make pipeline-time")
+        doc = summarize(out, os.path.join(out, "load.txt"), "make pipeline-time",
+                        rss_log=os.path.join(out, "rss.txt"))
         expected = {"ingest": 11.0, "guide": 350.0, "s_val": 40.0, "scoring": 85.0,
                     "counterexamples": 120.0, "distill": 250.0, "coreset_train": 801.0}
         if doc["stages"] != expected:
@@ -73,6 +86,11 @@ def problems():
             found.append(f"load windows {loads}")
         if loads["distill"] is not None:
             found.append(f"distill got load samples outside its window: {loads['distill']}")
+        rss = doc["peak_rss_mb"]
+        if rss["s_val"] != 500.0 or rss["scoring"] != 500.0 or rss["guide"] != 300.0:
+            found.append(f"peak RSS per stage {rss}")
+        if rss["distill"] is not None:
+            found.append(f"distill got memory samples outside its window: {rss['distill']}")
         if doc["coreset"]["synthetic_samples"] != 2483 or doc["command"] != "make pipeline-time":
             found.append(f"provenance {doc['coreset']} {doc['command']}")
         json_path = os.path.join(out, "pipeline_time.json")
@@ -81,6 +99,16 @@ def problems():
         elif set(json.load(open(json_path))) < {"full_train_seconds", "stages",
                                                   "end_to_end_seconds", "ratio"}:
             found.append("the written JSON lacks issue 16's keys")
+    with tempfile.TemporaryDirectory() as out:
+        made_up(out, with_full=False)
+        doc = summarize(out)
+        if doc["full_train_seconds"] is not None or doc["ratio"] is not None or doc["goal"]["met"]:
+            found.append(f"a run without full data: full {doc['full_train_seconds']}, "
+                         f"ratio {doc['ratio']}, goal {doc['goal']}")
+        if doc["end_to_end_seconds"] != sum(v for k, v in SECONDS.items() if k != "train_full"):
+            found.append(f"a run without full data: end to end {doc['end_to_end_seconds']}")
+        if main([out, "--json", os.path.join(out, "p.json"), "--table", os.path.join(out, "t.md")]):
+            found.append("main failed on a run without full data")
     with tempfile.TemporaryDirectory() as out:
         made_up(out, with_seconds=False)
         try:
