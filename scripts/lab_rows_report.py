@@ -4,7 +4,9 @@ summarized the way the tables are (scripts/tables_report.py: every figure recomp
 per-episode JSONL) with the tables' tests of one row against others, into one JSON for
 docs/results/lab/ (docs/lab-log.md cites it).
 Usage: lab_rows_report.py --dir DIR --reference ROW --against ROW[,ROW...] --json OUT
-         --what TEXT [--commit SHA]
+         --what TEXT [--commit SHA] [--against-json LAB.json ...]
+--against-json: rows of an earlier lab JSON (its per-seed task rates; its episodes are not kept,
+so those tests are the paired t only, McNemar null), for rows whose data/ is gone.
 """
 import argparse
 import json
@@ -27,6 +29,7 @@ def main():
     parser.add_argument("--json", required=True)
     parser.add_argument("--what", required=True)
     parser.add_argument("--commit")
+    parser.add_argument("--against-json", nargs="*", default=[])
     args = parser.parse_args()
     rows, eps = {}, {}
     for name in sorted(os.listdir(args.dir)):
@@ -36,6 +39,13 @@ def main():
             if summary:
                 rows[name] = summary
                 eps[name] = per_seed_eps
+    kept_from = {}
+    for path in args.against_json:
+        with open(path) as f:
+            for name, row in json.load(f)["rows"].items():
+                if name not in rows:
+                    rows[name] = row
+                    kept_from[name] = path
     others = tuple(args.against.split(","))
     tests = comparisons(rows, eps, args.reference, others)
     commit = args.commit or subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True,
@@ -47,6 +57,7 @@ def main():
                                                 "episodes")} for s, v in r["per_seed"].items()}}
                  for n, r in rows.items()},
         "tests": tests,
+        "rows_from_earlier_json": kept_from,
     }
     with open(args.json + ".tmp", "w") as f:
         json.dump(doc, f, indent=1, sort_keys=True)
@@ -54,8 +65,9 @@ def main():
     os.replace(args.json + ".tmp", args.json)
     print(json.dumps({"rows": {n: [round(v, 3) for v in r["seeds"].values()] for n, r in rows.items()},
                       "tests": {n: {"t": round(t["t"], 2), "p": round(t["p"], 4),
-                                    "mcnemar": [t["mcnemar"].get("b"), t["mcnemar"].get("c"),
-                                                round(t["mcnemar"]["p"], 4)]}
+                                    "mcnemar": ([t["mcnemar"].get("b"), t["mcnemar"].get("c"),
+                                                 round(t["mcnemar"]["p"], 4)]
+                                                if t["mcnemar"] else None)}
                                 for n, t in tests.items()}}))
 
 

@@ -170,12 +170,14 @@ def comparisons(rows, eps, reference="ftncfm_5", others=COMPARED):
             for task in sorted(set(ra) & set(rb)):
                 a.append(ra[task])
                 b.append(rb[task])
-            ea, eb = eps[reference][seed], eps[other][seed]
+            # A row kept without its episodes (a lab JSON of an earlier machine) has no pairs.
+            ea, eb = eps.get(reference, {}).get(seed, {}), eps.get(other, {}).get(seed, {})
             pairs += [(ea[k], eb[k]) for k in sorted(set(ea) & set(eb))]
         if len(a) < 2:
             continue
         test = paired_t_test(a, b)
-        test.update({"against": reference, "seeds": common, "mcnemar": mcnemar_exact(pairs)})
+        test.update({"against": reference, "seeds": common,
+                     "mcnemar": mcnemar_exact(pairs) if pairs else None})
         tests[other] = test
     return tests
 
