@@ -36,13 +36,14 @@ episodes=()
 [ -n "${EPISODES:-}" ] && episodes=(--episodes "$EPISODES")
 "$bin/ftncfm_sim/ftncfm_record" --set benchmark "${episodes[@]}" --dir "$out/benchmark"
 
-# Every ROS node's resident memory (its __name and VmRSS) every 2 s, the load every 10 s.
+# Every ROS node's resident memory (its __name and VmRSS) every 2 s, the load every 10 s; one
+# grep finds the nodes, so the sampler costs a few processes per sample, not one per process.
 sample_rss() {
-  local t p cmd name rss
+  local t f p cmd name rss
   t="$(date +%s.%N)"
-  for p in /proc/[0-9]*; do
-    cmd="$(tr '\0' ' ' <"$p/cmdline" 2>/dev/null)" || continue
-    case "$cmd" in *__name:=*) ;; *) continue ;; esac
+  for f in $(grep -l -a "__name:=" /proc/[0-9]*/cmdline 2>/dev/null); do
+    p="${f%/cmdline}"
+    cmd="$(tr '\0' ' ' <"$f" 2>/dev/null)" || continue
     name="${cmd##*__name:=}"
     rss="$(awk '/^VmRSS/ {print $2}' "$p/status" 2>/dev/null)"
     [ -n "$rss" ] && echo "$t ${name%% *} $rss"
