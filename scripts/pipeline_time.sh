@@ -46,12 +46,14 @@ sample_rss() {
     cmd="$(tr '\0' ' ' <"$f" 2>/dev/null)" || continue
     name="${cmd##*__name:=}"
     rss="$(awk '/^VmRSS/ {print $2}' "$p/status" 2>/dev/null)"
-    [ -n "$rss" ] && echo "$t ${name%% *} $rss"
+    if [ -n "$rss" ]; then echo "$t ${name%% *} $rss"; fi
   done
+  return 0  # a node that exits between the grep and the read is skipped, not fatal (set -e)
 }
-( i=0; while true; do
+( set +e
+  i=0; while true; do
     sample_rss >>"$out/rss.txt"
-    [ $((i % 5)) = 0 ] && echo "$(date +%s.%N) $(cut -d' ' -f1 /proc/loadavg)" >>"$out/load.txt"
+    if [ $((i % 5)) = 0 ]; then echo "$(date +%s.%N) $(cut -d' ' -f1 /proc/loadavg)" >>"$out/load.txt"; fi
     i=$((i + 1)); sleep 2
   done ) &
 sampler=$!
