@@ -23,6 +23,8 @@ import statistics
 import subprocess
 import sys
 
+import yaml
+
 # The budget's stages (issue 16) and the pipeline stages each is made of; s_val and scoring
 # share pipeline stage "influence" and are split by influence.json.
 BUDGET = ("ingest", "guide", "s_val", "scoring", "counterexamples", "distill", "coreset_train")
@@ -36,9 +38,9 @@ STAGE_NODES = {"ingest": ["ingest"], "guide": ["train_node"],
                "counterexamples": ["contrast_node"], "distill": ["distill_node", "distill_worker*"],
                "coreset_ingest": ["ingest"], "train_coreset": ["train_node"],
                "train_full": ["train_node"]}
-BUDGET_WINDOW = {"ingest": "ingest", "guide": "guide", "s_val": "influence",
-                 "scoring": "influence", "counterexamples": "counterexamples",
-                 "distill": "distill", "coreset_train": "train_coreset"}
+# The pipeline stage whose window (load, memory) stands for each budget stage: its last part.
+BUDGET_WINDOW = {name: parts[-1] for name, parts in
+                 {**PIPELINE_STAGES, "s_val": ["influence"], "scoring": ["influence"]}.items()}
 
 
 def read_json(path):
@@ -119,16 +121,13 @@ def load_in(samples, begin, end):
 
 
 def yaml_number(path, key):
-    """A top-level `key: number` of one of the workspace's YAMLs (None when absent)."""
+    """A top-level number of one of the workspace's YAMLs (None when absent)."""
     try:
         with open(path) as f:
-            for line in f:
-                found = re.match(rf"{key}:\s*([0-9.]+)", line)
-                if found:
-                    return float(found.group(1))
-    except OSError:
-        pass
-    return None
+            value = (yaml.safe_load(f) or {}).get(key)
+    except (OSError, yaml.YAMLError):
+        return None
+    return float(value) if isinstance(value, (int, float)) else None
 
 
 def launch_default(path, arg):
