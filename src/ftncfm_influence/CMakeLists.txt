@@ -89,13 +89,20 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_influence_nodes test/influence_nodes.test test/test_influence_nodes.cpp)
   add_rostest(test/influence_nodes.test ARGS workers:=2 DEPENDENCIES test_influence_nodes)
   add_rostest(test/influence_nodes.test ARGS workers:=3 DEPENDENCIES test_influence_nodes)
+  add_rostest(test/influence_nodes.test ARGS workers:=2 scoring_method:=central_difference
+              DEPENDENCIES test_influence_nodes)
   add_rostest_gtest(test_influence_faults test/influence_faults.test
     test/test_influence_faults.cpp)
   # The ROS master restarted mid-job: the test runs its own master, coordinator and worker.
   catkin_add_gtest(test_influence_master_restart test/test_influence_master_restart.cpp)
   target_compile_definitions(test_influence_master_restart PRIVATE
     COORDINATOR_BIN="$<TARGET_FILE:influence_coordinator>" WORKER_BIN="$<TARGET_FILE:influence_worker>")
-  foreach(ros_test test_influence_nodes test_influence_faults test_influence_master_restart)
+  # The coordinator killed mid-job and launched again: it resumes from its journal.
+  catkin_add_gtest(test_influence_coordinator_kill test/test_influence_coordinator_kill.cpp)
+  target_compile_definitions(test_influence_coordinator_kill PRIVATE
+    COORDINATOR_BIN="$<TARGET_FILE:influence_coordinator>" WORKER_BIN="$<TARGET_FILE:influence_worker>")
+  foreach(ros_test test_influence_nodes test_influence_faults test_influence_master_restart
+          test_influence_coordinator_kill)
     target_link_libraries(${ros_test} ftncfm_influence ${catkin_LIBRARIES})
     add_dependencies(${ros_test} ${catkin_EXPORTED_TARGETS} influence_coordinator influence_worker)
   endforeach()

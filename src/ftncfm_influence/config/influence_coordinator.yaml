@@ -19,7 +19,7 @@ batch_tasks: true        # all tasks' s_val in one solve: shared minibatches and
 chunk_size: 256          # samples per batched directional derivative: the global chunk grid
 chunks_per_shard: 4      # shard size in chunks; the layout never depends on the number of workers
 elite_fraction: 0.05     # elites: top 5 % of each task by Score_base, at least one
-scoring_method: exact    # exact | forward | central_difference (workers score exact only: the others are refused here)
+scoring_method: forward  # exact (double backward) | forward (forward-mode AD, exact to rounding, a third of the cost) | central_difference (approximate); workers score what the coordinator names
 central_difference_step: 1.0e-4  # central_difference: step relative to the parameter scale
 
 # --- workers --------------------------------------------------------------------------------

@@ -90,14 +90,6 @@ InfluenceJobParams InfluenceCoordinator::jobParams(
   if (goal.minibatch > 0) p.lissa.minibatch_size = goal.minibatch;
   if (goal.repeats > 0) p.lissa.repeats = goal.repeats;
   p.lissa.seed = goal.seed;
-  if (p.scoring_method != ScoringMethod::kExact) {
-    // Workers score what RequestShard tells them, and it names no method: they would score
-    // exactly and the job would mix two methods.
-    throw std::invalid_argument(std::string("scoring_method ") +
-                                scoringMethodName(p.scoring_method) +
-                                ": influence workers score only 'exact' (RequestShard carries no "
-                                "method); use the ftncfm_influence command for the others");
-  }
   return p;
 }
 
@@ -111,21 +103,53 @@ ftncfm_msgs::ScoreInfluenceResult InfluenceCoordinator::run(
   requireInputFile("dataset_path", goal.dataset_path);
   requireInputFile("model_path", goal.model_path);
   requireWritableFile("output_path", output_path);
+  const std::string journal_path = influenceJournalPath(output_path);
+  requireWritableFile("output_path's journal", journal_path);
   auto job = std::make_shared<InfluenceScoringJob>(jobParams(goal), progress, cancel);
+  // s_val is deterministic (same inputs, settings, threads and build): a journal of this key holds
+  // shards of exactly this job, taken as scored; a journal of another key is replaced.
+  auto journal = std::make_shared<InfluenceJournal>(journal_path, *job, params_.threads);
+  if (journal->replacedOther()) {
+    ROS_WARN_STREAM("influence_coordinator: " << journal_path
+                                              << " was written for other inputs or settings: "
+                                                 "replaced");
+  }
+  for (uint32_t shard : journal->shards()) {
+    const std::string worker = journal->worker(shard);
+    job->acceptResult(shard, *journal->find(shard), worker.empty() ? "journal" : worker);
+  }
+  if (journal->restored() > 0) {
+    ROS_INFO_STREAM("influence_coordinator: resuming: " << journal->restored() << " of "
+                                                        << job->shards().size() << " shards from "
+                                                        << journal_path);
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = job;
+    journal_ = journal;
+    journal_error_.clear();
     job_id_ =
         job->datasetId() + "-" + job->modelBlob().checksum + "-" + std::to_string(++job_counter_);
     blobs_.serve({job->datasetBlob(), job->modelBlob()});
     last_heartbeat_.clear();
   }
+  // A cancel abandons the job, journal and all (nothing partial stays behind); a crash or an
+  // error keeps the journal, so the same goal sent again resumes. Declared first, so it runs
+  // after clear_job: no late submission can write to the removed file.
+  struct RemoveJournalOnCancel {
+    InfluenceJournal& journal;
+    const CancelToken& cancel;
+    ~RemoveJournalOnCancel() {
+      if (cancel.cancelled()) journal.remove();
+    }
+  } remove_journal_on_cancel{*journal, cancel};
   // Whatever happens below, workers must stop getting (and delivering to) this job.
   struct ClearJob {
     InfluenceCoordinator* self;
     ~ClearJob() {
       std::lock_guard<std::mutex> lock(self->mutex_);
       self->job_.reset();
+      self->journal_.reset();
       self->job_id_.clear();
     }
   } clear_job{this};
@@ -149,6 +173,7 @@ ftncfm_msgs::ScoreInfluenceResult InfluenceCoordinator::run(
                                                         << job->params().heartbeat_timeout
                                                         << " s); it will be reassigned");
       }
+      if (!journal_error_.empty()) throw std::runtime_error(journal_error_);
       if (job->complete()) break;
       if (job->scheduler().liveWorkers(now) > 0) last_live = now;
       if (now - last_live > params_.no_worker_timeout) {
@@ -181,6 +206,7 @@ ftncfm_msgs::ScoreInfluenceResult InfluenceCoordinator::run(
   }
   cancel.throwIfCancelled();  // last point at which a cancel leaves nothing behind
   writeInfluenceResults(results, output_path);
+  journal->remove();  // the results hold every shard now
   publishResults(results, output_path);
 
   ftncfm_msgs::ScoreInfluenceResult result;
@@ -259,6 +285,10 @@ bool InfluenceCoordinator::requestShard(ftncfm_msgs::RequestShard::Request& req,
   res.task = task.task;
   res.sample_indices = s.samples;
   res.chunk_size = job_->params().chunk_size;
+  // The job's method travels with every shard, so workers and the local path score alike.
+  const ScoringOptions scoring = job_->params().scoringOptions();
+  res.scoring_method = scoringMethodName(scoring.method);
+  res.relative_step = scoring.relative_step;
   res.s_val = task.s_val;
   res.dataset_checksum = job_->datasetBlob().checksum;
   res.dataset_bytes = job_->datasetBlob().bytes;
@@ -282,6 +312,15 @@ bool InfluenceCoordinator::submitShard(ftncfm_msgs::SubmitShard::Request& req,
   try {
     res.accepted = job_->acceptResult(result.shard_id, result.scores, result.worker_id);
     res.reason = res.accepted ? "" : "duplicate: shard already scored";
+    if (res.accepted) {
+      try {
+        journal_->append(result.shard_id, result.scores, result.worker_id);
+      } catch (const std::exception& err) {
+        // Kept in memory (the job can still finish), but a relaunch could not resume it: the job
+        // ends saying why rather than run on without its safety net.
+        journal_error_ = err.what();
+      }
+    }
   } catch (const std::exception& err) {
     res.accepted = false;
     res.reason = err.what();

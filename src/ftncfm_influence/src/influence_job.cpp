@@ -177,7 +177,7 @@ void InfluenceScoringJob::scoreAllLocally(const std::string& worker, const Cance
       acceptResult(*shard, *journalled, worker);
     } else {
       const std::vector<double> scores = scoreShard(*shard, check);
-      if (journal) journal->append(*shard, scores);
+      if (journal) journal->append(*shard, scores, worker);
       acceptResult(*shard, scores, worker);
     }
     if (progress) {

@@ -58,6 +58,7 @@ InfluenceJournal::InfluenceJournal(const std::string& path, const InfluenceScori
                    for (double s : scores) {
                      if (!std::isfinite(s)) return false;
                    }
+                   if (entry.contains("worker")) workers_[shard] = entry.at("worker");
                    shards_[shard] = std::move(scores);
                    return true;
                  } catch (const json::exception&) {
@@ -70,8 +71,22 @@ const std::vector<double>* InfluenceJournal::find(uint32_t shard) const {
   return it == shards_.end() ? nullptr : &it->second;
 }
 
-void InfluenceJournal::append(uint32_t shard, const std::vector<double>& scores) {
-  journal_.append(json{{"shard", shard}, {"scores", scores}}.dump());
+std::string InfluenceJournal::worker(uint32_t shard) const {
+  const auto it = workers_.find(shard);
+  return it == workers_.end() ? std::string() : it->second;
+}
+
+std::vector<uint32_t> InfluenceJournal::shards() const {
+  std::vector<uint32_t> ids;
+  for (const auto& entry : shards_) ids.push_back(entry.first);
+  return ids;
+}
+
+void InfluenceJournal::append(uint32_t shard, const std::vector<double>& scores,
+                              const std::string& worker) {
+  json entry = {{"shard", shard}, {"scores", scores}};
+  if (!worker.empty()) entry["worker"] = worker;
+  journal_.append(entry.dump());
 }
 
 }  // namespace ftncfm::influence

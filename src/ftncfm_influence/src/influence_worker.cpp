@@ -55,9 +55,15 @@ void InfluenceWorker::scoreAssignment(const ftncfm_msgs::RequestShard::Response&
   worker_.busy(ftncfm_msgs::WorkerHeartbeat::SCORING, shard.job_id, shard.shard_id,
                static_cast<uint32_t>((shard.sample_indices.size() + chunk - 1) / chunk));
   const auto start = std::chrono::steady_clock::now();
+  ScoringOptions scoring;
+  scoring.chunk_size = chunk;
+  // An empty method is a coordinator from before the field: it scored exactly.
+  scoring.method = shard.scoring_method.empty() ? ScoringMethod::kExact
+                                                : scoringMethodFromName(shard.scoring_method);
+  if (shard.relative_step > 0) scoring.relative_step = shard.relative_step;
   ftncfm_msgs::SubmitShard submit;
   submit.request.result.scores =
-      engine_->score(shard.sample_indices, shard.s_val, chunk, [&](size_t done, size_t total) {
+      engine_->score(shard.sample_indices, shard.s_val, scoring, [&](size_t done, size_t total) {
         worker_.progress(static_cast<uint32_t>(done));
         if (params_.die_after_chunks > 0 && done >= static_cast<size_t>(params_.die_after_chunks) &&
             done < total) {

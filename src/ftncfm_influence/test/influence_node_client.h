@@ -34,8 +34,12 @@ inline ftncfm_msgs::ScoreInfluenceGoal tinyGoal(const test::ModelFixtureFiles& f
   return goal;
 }
 
-inline std::vector<double> referenceScores(const test::ModelFixtureFiles& files) {
-  influence::InfluenceScoringJob job(tinyJobParams(files), {}, CancelToken());
+inline std::vector<double> referenceScores(
+    const test::ModelFixtureFiles& files,
+    influence::ScoringMethod method = influence::InfluenceJobParams{}.scoring_method) {
+  auto params = tinyJobParams(files);
+  params.scoring_method = method;
+  influence::InfluenceScoringJob job(params, {}, CancelToken());
   job.scoreAllLocally("reference", CancelToken());
   std::vector<double> scores;
   for (const auto& row : job.results(0).records) scores.push_back(row.base_score);

@@ -104,7 +104,7 @@ TEST(InfluenceOptions, EveryNameSetsItsFieldAndBadValuesNameTheOption) {
   for (const std::string& name : influenceOptionNames()) {
     InfluenceJobParams scratch;
     const std::string value = name == "lissa/hessian"    ? "gauss_newton"
-                              : name == "scoring_method" ? "forward"
+                              : name == "scoring_method" ? "exact"
                               : name == "batch_tasks"    ? "false"
                                                          : "1";
     EXPECT_NO_THROW(setInfluenceOption(scratch, name, {value})) << name;

@@ -197,6 +197,8 @@ TEST_F(InfluenceJobTest, BatchedSvalEqualsTaskByTask) {
 
 TEST_F(InfluenceJobTest, ScoringMethodOptionReachesTheScores) {
   auto params = test::tinyJobParams(files_);
+  EXPECT_EQ(params.scoring_method, ScoringMethod::kForward);  // the default
+  setInfluenceOption(params, "scoring_method", {"exact"});
   InfluenceScoringJob exact(params, {}, CancelToken());
   exact.scoreAllLocally("local", CancelToken());
   const auto reference = scoresOf(exact.results(0.0));

@@ -1,5 +1,6 @@
-// influence_coordinator + K influence_workers (K from the launch file): bitwise the single-process
-// scores, every sample exactly once, files fetched over ROS, records and summary latched.
+// influence_coordinator + K influence_workers (K and the scoring method from the launch file):
+// bitwise the single-process scores of that method, every sample exactly once, files fetched over
+// ROS, records and summary latched.
 #include <ftncfm_msgs/InfluenceRecordArray.h>
 #include <ftncfm_msgs/InfluenceSummary.h>
 
@@ -21,6 +22,7 @@ TEST(InfluenceNodes, KWorkersGiveTheSingleProcessScoresBitForBit) {
   std::string work_root;
   ASSERT_TRUE(pnh.getParam("workers", workers));
   ASSERT_TRUE(pnh.getParam("work_root", work_root));
+  const auto method = scoringMethodFromName(pnh.param<std::string>("scoring_method", "forward"));
   // Workers fetch only once a shard is assigned: start from empty caches to force a fresh fetch.
   // Workers starting up may create their directories meanwhile, so removal is retried.
   std::error_code removed;
@@ -33,7 +35,11 @@ TEST(InfluenceNodes, KWorkersGiveTheSingleProcessScoresBitForBit) {
 
   const std::string dir = test::scratchDir("influence_nodes");
   const auto files = test::writeModelFixture(dir);
-  const auto reference = test::referenceScores(files);
+  const auto reference = test::referenceScores(files, method);
+  if (method == ScoringMethod::kCentralDifference) {
+    // The method must be told apart by the scores: workers that ignored it would score exactly.
+    ASSERT_NE(reference, test::referenceScores(files, ScoringMethod::kExact));
+  }
 
   std::mutex mutex;
   ftncfm_msgs::InfluenceRecordArray records;
@@ -63,7 +69,8 @@ TEST(InfluenceNodes, KWorkersGiveTheSingleProcessScoresBitForBit) {
   EXPECT_EQ(result->samples_scored, reference.size());
 
   const InfluenceResults saved = readInfluenceResults(output);
-  EXPECT_EQ(test::scoresOf(saved), reference);  // bit for bit, for every K
+  EXPECT_EQ(test::scoresOf(saved), reference);  // bit for bit, for every K and method
+  EXPECT_EQ(saved.scoring_method, scoringMethodName(method));
 
   std::set<uint32_t> seen;
   std::set<std::string> scorers;

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "ftncfm_influence/influence_job.h"
+#include "ftncfm_influence/influence_journal.h"
 #include "ftncfm_ros/blob_transfer.h"
 #include "ftncfm_ros/job_action_server.h"
 
@@ -53,6 +54,10 @@ class InfluenceCoordinator {
   InfluenceCoordinatorParams params_;
   std::mutex mutex_;  // guards everything below, shared by the action thread and the callbacks
   std::shared_ptr<InfluenceScoringJob> job_;  // set only while shards are being scored
+  // The job's resume journal (<output_path>.journal): every accepted shard, so a coordinator
+  // killed and launched again with the same goal scores only the rest. Set with job_.
+  std::shared_ptr<InfluenceJournal> journal_;
+  std::string journal_error_;  // a shard that could not be journalled ends the job with this
   std::string job_id_;
   uint64_t job_counter_ = 0;
   std::map<std::string, ftncfm_msgs::WorkerHeartbeat> last_heartbeat_;

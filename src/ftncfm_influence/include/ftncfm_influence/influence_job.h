@@ -35,10 +35,11 @@ struct InfluenceJobParams {
   // scale estimate and one forward graph per step for all tasks. false: one task at a time with
   // seed lissa.seed + task position (independent minibatch draws per task, the earlier layout).
   bool batch_tasks = true;
-  // How Score_base is computed (ScoringOptions: method, relative_step) by scoreShard (the
-  // ftncfm_influence command). RequestShard carries no method yet, so influence workers score
-  // exactly and the coordinator refuses any other method.
-  ScoringMethod scoring_method = ScoringMethod::kExact;
+  // How Score_base is computed (ScoringOptions: method, relative_step), locally by scoreShard
+  // and by the influence workers (RequestShard carries it). Forward mode: exact up to float
+  // rounding (Pearson 1 - 2e-14 against double backward on the guide) at a third of the cost
+  // (docs/results/influence_bench_benchmark.json).
+  ScoringMethod scoring_method = ScoringMethod::kForward;
   double central_difference_step = ScoringOptions{}.relative_step;
 
   // Throws std::invalid_argument naming the bad field: validateOptions() and the paths.

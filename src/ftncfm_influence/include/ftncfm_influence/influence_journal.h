@@ -1,5 +1,6 @@
-// Stage 1's resume journal for the ftncfm_influence command: one line per scored shard (its id
-// and scores, doubles in shortest round-trip form) beside the results file. A run killed while
+// Stage 1's resume journal for the ftncfm_influence command and the influence_coordinator: one
+// line per scored shard (its id, scores as doubles in shortest round-trip form, and the worker
+// that scored it) beside the results file. A run killed while
 // scoring and started again with the same inputs and settings solves s_val again (deterministic:
 // the same seed, threads and build give the same bits, and the key holds a hash of them), takes
 // the journalled shards and scores only the rest, so the results are those of an uninterrupted
@@ -26,9 +27,13 @@ class InfluenceJournal {
   // with. Throws std::runtime_error naming the journal when it cannot be written.
   InfluenceJournal(const std::string& path, const InfluenceScoringJob& job, int threads);
 
-  // The journalled scores of a shard, or null.
+  // The journalled scores of a shard, or null; the worker that scored it ("" if not journalled or
+  // written before the field).
   const std::vector<double>* find(uint32_t shard) const;
-  void append(uint32_t shard, const std::vector<double>& scores);
+  std::string worker(uint32_t shard) const;
+  // Every journalled shard, in shard order.
+  std::vector<uint32_t> shards() const;
+  void append(uint32_t shard, const std::vector<double>& scores, const std::string& worker = "");
   // Deletes the file (after the results file is written).
   void remove() { journal_.remove(); }
 
@@ -39,6 +44,7 @@ class InfluenceJournal {
 
  private:
   std::map<uint32_t, std::vector<double>> shards_;
+  std::map<uint32_t, std::string> workers_;
   LineJournal journal_;
 };
 

@@ -39,7 +39,7 @@ prefix dropped and '-' for '_':
   --scale-margin X --power-iterations N --power-batch-size N --hessian gauss_newton|exact
   --seed N --chunk-size N --chunks-per-shard N --elite-fraction X --tasks a,b,c
   --batch-tasks true|false    all tasks' s_val in one solve on shared minibatches (default true)
-  --scoring-method exact|forward|central_difference   how Score_base is computed (default exact)
+  --scoring-method exact|forward|central_difference   how Score_base is computed (default forward)
   --central-difference-step X step relative to the parameter scale (default 1e-4)
   --threads N            torch threads (default 1)
   --help                 this text; nothing is done
