@@ -11,11 +11,13 @@
 #include <atomic>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "ftncfm_core/subprocess.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_models/test_support/tiny_model.h"
+#include "ftncfm_ros/master_watch.h"
 #include "ftncfm_ros/test_support/action_test_client.h"
 #include "ftncfm_ros/test_support/own_master.h"
 
@@ -77,6 +79,10 @@ TEST(DistillMasterRestart, AGoalWhoseMasterRestartsIsAbortedWithTheReason) {
       std::string::npos)
       << client.result()->error;
   EXPECT_FALSE(fs::exists(dir.file("out/coreset.bag")));
+  // Both exit to be started again, registered with the new master: the worker because no
+  // coordinator hears its heartbeats any more (before: it lived on, unheard, for ever).
+  EXPECT_EQ(worker.waitExit(30.0), std::optional<int>(ftncfm_ros::kExitMasterRestarted));
+  EXPECT_EQ(node.waitExit(30.0), std::optional<int>(ftncfm_ros::kExitMasterRestarted));
 }
 
 }  // namespace

@@ -5,8 +5,10 @@
 // port of its own), the coordinator and one slow worker, and restarts the master mid-scoring.
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "ftncfm_ros/master_watch.h"
 #include "ftncfm_ros/test_support/own_master.h"
 #include "influence_node_client.h"
 
@@ -59,6 +61,10 @@ TEST(InfluenceMasterRestart, AJobWhoseMasterRestartsIsAbortedWithTheReason) {
       std::string::npos)
       << client.result()->error;
   EXPECT_FALSE(fs::exists(output));
+  // Both exit to be started again, registered with the new master: the worker because no
+  // coordinator hears its heartbeats any more (before: it lived on, unheard, for ever).
+  EXPECT_EQ(worker.waitExit(30.0), std::optional<int>(ftncfm_ros::kExitMasterRestarted));
+  EXPECT_EQ(coordinator.waitExit(30.0), std::optional<int>(ftncfm_ros::kExitMasterRestarted));
 }
 
 }  // namespace

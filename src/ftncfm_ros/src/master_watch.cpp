@@ -44,9 +44,20 @@ int masterRestartExitStatus() { return g_exit_status.load(); }
 // that is only away is waited for (infinite limit): the node is fine once the same one is back.
 IdleMasterWatch::IdleMasterWatch(const ros::NodeHandle& nh, const std::string& action,
                                  std::function<bool()> busy, double period)
+    : IdleMasterWatch(nh, std::move(busy), period,
+                      "nothing can reach its action " + nh.resolveName(action) + " any more") {}
+
+IdleMasterWatch::IdleMasterWatch(const ros::NodeHandle& nh, const WorkerOf& worker, double period)
+    : IdleMasterWatch(
+          nh, [] { return false; }, period,
+          "no coordinator at " + worker.coordinator +
+              " hears its heartbeats any more (the new master knows none of its "
+              "topics), so none would count its work") {}
+
+IdleMasterWatch::IdleMasterWatch(const ros::NodeHandle& nh, std::function<bool()> busy,
+                                 double period, const std::string& lost)
     : watch_(ros::this_node::getName() + "/get_loggers", std::numeric_limits<double>::infinity(),
-             "nothing can reach its action " + nh.resolveName(action) +
-                 " any more; the node exits with status " + std::to_string(kExitMasterRestarted) +
+             lost + "; the node exits with status " + std::to_string(kExitMasterRestarted) +
                  " to be started again, registered with the new master (respawn=\"true\" does "
                  "that; a launch with required=\"true\", as the pipeline's, ends: launch it "
                  "again)"),

@@ -56,7 +56,8 @@ ShardWorker::ShardWorker(ros::NodeHandle& nh, const ShardWorkerParams& params)
       heartbeat_pub_(
           nh_.advertise<ftncfm_msgs::WorkerHeartbeat>(params.coordinator + "/heartbeats", 10)),
       heartbeat_timer_(nh_.createTimer(ros::Duration(1.0 / params.heartbeat_rate),
-                                       &ShardWorker::heartbeat, this)) {
+                                       &ShardWorker::heartbeat, this)),
+      master_watch_(nh_, IdleMasterWatch::WorkerOf{params.coordinator}) {
   beat_.worker_id = params_.worker_id;
   beat_.state = ftncfm_msgs::WorkerHeartbeat::IDLE;
 }
@@ -114,7 +115,8 @@ void ShardWorker::heartbeat(const ros::TimerEvent&) {
     const char* what = msg.state == ftncfm_msgs::WorkerHeartbeat::FETCHING  ? "fetching"
                        : msg.state == ftncfm_msgs::WorkerHeartbeat::SCORING ? "scoring"
                                                                             : "distilling";
-    progress.stage = std::string(what) + " " + msg.job_id + " shard " + std::to_string(msg.shard_id);
+    progress.stage =
+        std::string(what) + " " + msg.job_id + " shard " + std::to_string(msg.shard_id);
     progress.done = msg.chunks_done;
     progress.total = msg.chunks_total;
   }

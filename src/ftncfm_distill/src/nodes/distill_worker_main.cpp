@@ -2,6 +2,7 @@
 #include <ros/ros.h>
 
 #include "ftncfm_distill/distill_worker.h"
+#include "ftncfm_ros/master_watch.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "distill_worker");
@@ -16,5 +17,5 @@ int main(int argc, char** argv) {
     ROS_FATAL_STREAM("distill_worker: " << err.what());
     return 1;
   }
-  return 0;
+  return ftncfm_ros::masterRestartExitStatus();  // non-zero: respawn brings it back
 }

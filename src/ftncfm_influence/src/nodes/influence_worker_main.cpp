@@ -3,6 +3,7 @@
 
 #include "ftncfm_core/job_files.h"
 #include "ftncfm_influence/influence_worker.h"
+#include "ftncfm_ros/master_watch.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "influence_worker");
@@ -18,5 +19,5 @@ int main(int argc, char** argv) {
     ROS_FATAL_STREAM("influence_worker: " << err.what());
     return 1;
   }
-  return 0;
+  return ftncfm_ros::masterRestartExitStatus();  // non-zero: respawn brings it back
 }

@@ -55,11 +55,21 @@ class IdleMasterWatch {
  public:
   IdleMasterWatch(const ros::NodeHandle& nh, const std::string& action, std::function<bool()> busy,
                   double period = 1.0);
+  // A worker of `coordinator` (not an action server): the new master knows none of its topics, so
+  // no coordinator hears its heartbeats again (a relaunched one would call it dead and give its
+  // shards to others). Never busy: a shard in hand cannot be delivered to anyone who counts it.
+  struct WorkerOf {
+    std::string coordinator;
+  };
+  IdleMasterWatch(const ros::NodeHandle& nh, const WorkerOf& worker, double period = 1.0);
   ~IdleMasterWatch();
   IdleMasterWatch(const IdleMasterWatch&) = delete;
   IdleMasterWatch& operator=(const IdleMasterWatch&) = delete;
 
  private:
+  // `lost`: what the restart cost the node, before the exit's explanation.
+  IdleMasterWatch(const ros::NodeHandle& nh, std::function<bool()> busy, double period,
+                  const std::string& lost);
   void look();
 
   MasterWatch watch_;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "ftncfm_core/blob_cache.h"
+#include "ftncfm_ros/master_watch.h"
 #include "ftncfm_ros/status_diagnostics.h"
 
 namespace ftncfm_ros {
@@ -54,9 +55,10 @@ class ShardWorker {
   // Sleeps `seconds` (between asks).
   static void pause(double seconds);
 
-  // Until ROS shuts down: asks <coordinator>/<request> for work (Service: a request with
-  // worker_id, a response with assigned and retry_after), hands each assignment to work() and
-  // goes idle after it. A failed assignment is logged as "<describe(response)> failed: why".
+  // Until ROS shuts down (also by the master watch): asks <coordinator>/<request> for work
+  // (Service: a request with worker_id, a response with assigned and retry_after), hands each
+  // assignment to work() and goes idle after it. A failed assignment is logged as
+  // "<describe(response)> failed: why".
   template <typename Service, typename Work, typename Describe>
   void serve(const std::string& request, Work work, Describe describe) {
     ros::ServiceClient client = nh_.serviceClient<Service>(service(request));
@@ -93,6 +95,9 @@ class ShardWorker {
   ros::Timer heartbeat_timer_;
   std::mutex mutex_;  // guards the heartbeat fields
   ftncfm_msgs::WorkerHeartbeat beat_;
+  // A master restarted under the worker: it exits (kExitMasterRestarted) instead of working on
+  // unheard; serve() returns once ROS shuts down, and main returns masterRestartExitStatus().
+  IdleMasterWatch master_watch_;
 };
 
 }  // namespace ftncfm_ros
