@@ -102,7 +102,12 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_train_node train_node)
   add_rostest_gtest(test_feature_node test/feature_node.test test/test_feature_node.cpp)
   add_dependencies(test_feature_node feature_node)
-  foreach(ros_test test_train_node test_feature_node)
+  # feature_node killed mid-goal and launched again: its own master, the node as a child.
+  catkin_add_gtest(test_feature_node_kill test/test_feature_node_kill.cpp)
+  target_compile_definitions(test_feature_node_kill PRIVATE
+    FEATURE_NODE_BIN="$<TARGET_FILE:feature_node>")
+  add_dependencies(test_feature_node_kill feature_node)
+  foreach(ros_test test_train_node test_feature_node test_feature_node_kill)
     target_include_directories(${ros_test} PRIVATE test_support/include)
     target_include_directories(${ros_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(${ros_test} ftncfm_models ${catkin_LIBRARIES})
