@@ -122,6 +122,8 @@ if(CATKIN_ENABLE_TESTING)
   ftncfm_script_check(speed pipeline_time test_pipeline_time.py)
   # Each stage's growth with the data and the projection to 1 M samples (issue 16, make scaling).
   ftncfm_script_check(speed scaling test_scaling.py)
+  # The guide-model influence keys over several guide seeds (issue 16 item 5).
+  ftncfm_script_check(speed influence_validation_seeds test_influence_validation_seeds.py)
 
   # Issue 15 item 7: a master started through scripts/with-ros.sh listens on loopback only.
   ftncfm_script_check(network loopback_master check_loopback_master.py ${PROJECT_SOURCE_DIR}/../..)

@@ -30,7 +30,8 @@ namespace {
 constexpr char kUsage[] = R"(usage: influence_validation [--out docs/results/influence_validation.json]
     [--dataset data/demo.ftds] [--guide CKPT | --save-guide CKPT]
     [--full-data docs/results/full_data.json | --standard-steps N] [--task NAME]
-    [--hessian-samples N] [--scored-samples N] [--threads 2] [--seed 0] [--no-repeats4]
+    [--hessian-samples N] [--scored-samples N] [--threads 2] [--seed 0] [--guide-seed 42]
+    [--no-repeats4]
     [--all-tasks] [--help (this text; nothing is done)]
 )";
 
@@ -74,6 +75,7 @@ struct Options {
   int64_t scored_samples = 0;   // 0: every training sample of the task
   int threads = 2;
   uint64_t seed = 0;
+  uint64_t guide_seed = ftncfm::models::GuideTrainingSettings{}.seed;  // a guide trained here
   bool repeats4 = true;
   bool all_tasks = false;  // --all-tasks: seed agreement on every task, not only the CG task
 };
@@ -114,6 +116,8 @@ Options parse(int argc, char** argv) {
       o.threads = std::stoi(v);
     else if (arg == "--seed")
       o.seed = std::stoull(v);
+    else if (arg == "--guide-seed")
+      o.guide_seed = std::stoull(v);
     else
       throw std::invalid_argument("unknown argument " + arg);
   }
@@ -164,6 +168,7 @@ int main(int argc, char** argv) {
                                     ? o.standard_steps
                                     : ftncfm::models::standardStepsFromBaseline(o.full_data);
       settings.threads = o.threads;
+      settings.seed = o.guide_seed;
       say("training the guide model: " + std::to_string(settings.steps()) + " steps (" +
           std::to_string(settings.fraction) + " x " + std::to_string(settings.standard_steps) +
           ")");
