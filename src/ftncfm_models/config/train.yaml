@@ -33,6 +33,7 @@ guide_fraction: 0.10     # guide budget as a fraction of the standard budget (go
 
 # --- data, reporting, training state -------------------------------------------------------------
 augment_shift: 0         # pixels: random image shifts of up to this many in x and y (0 = off)
+restore_best: false      # keep the weights of the best validation evaluation, not the last (a small set overfits early)
 log_every: 50            # steps between ~training_progress messages (and log lines)
 checkpoint_every: 200    # steps between training-state writes (0 = only at the end and on cancel)
 

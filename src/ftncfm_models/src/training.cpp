@@ -49,6 +49,9 @@ struct LoopState {
   std::vector<TrainingProgress> evaluations;
   double learning_rate = 0.0;           // the current one (after decays)
   std::vector<int64_t> lr_decay_steps;  // one per decay done
+  // restore_best: the weights (weightsBlob) of the best evaluation so far and its step.
+  std::string best_weights;
+  int64_t best_step = 0;
 };
 
 nlohmann::json progressJson(const TrainingProgress& p) {
@@ -114,6 +117,8 @@ void saveTrainingState(const std::string& path, const TrainingConfig& config,
         {"learning_rate", config.learning_rate},
         {"weight_decay", config.weight_decay},
         {"augment_shift_pixels", config.augment_shift_pixels},
+        {"restore_best", config.restore_best},
+        {"best_step", loop.best_step},
         {"train_count", set.train_indices.size()},
         {"inputs", inputs},
         {"rng", rng.str()},
@@ -143,6 +148,7 @@ void saveTrainingState(const std::string& path, const TrainingConfig& config,
   file.blobs["weights"] = weightsBlob(model);
   file.blobs["optimizer"] = optimizer_bytes.str();
   file.blobs["torch_generator"] = globalGeneratorState();
+  if (!loop.best_weights.empty()) file.blobs["best_weights"] = loop.best_weights;
   writeCheckpointFile(path, file);
 }
 
@@ -205,6 +211,13 @@ ResumedState loadTrainingState(const std::string& path, const TrainingConfig& co
           std::to_string(t.at("augment_shift_pixels").get<int>()) +
           "; the new run must use the same");
     }
+    // The best weights are kept only when asked for: a state without them cannot restore.
+    if (t.value("restore_best", false) != config.restore_best) {
+      throw std::invalid_argument(std::string("it was trained with restore_best ") +
+                                  (config.restore_best ? "off" : "on") +
+                                  "; the new run must use the same");
+    }
+    loop.best_step = t.value("best_step", int64_t{0});
     if (t.at("seed").get<uint64_t>() != config.seed) {
       throw std::invalid_argument("it was trained with seed " +
                                   std::to_string(t.at("seed").get<uint64_t>()) + ", not " +
@@ -251,6 +264,7 @@ ResumedState loadTrainingState(const std::string& path, const TrainingConfig& co
     throw std::runtime_error("cannot resume from training state '" + path + "': its model config " +
                              stored.dump() + " differs from " + requested.dump());
   }
+  if (file.blobs.count("best_weights")) loop.best_weights = file.blobs.at("best_weights");
   return {std::move(model), std::move(loop), file.blobs.at("optimizer"),
           file.blobs.at("torch_generator")};
 }
@@ -506,6 +520,10 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
         loop.last_val = progress.val_loss;
         if (std::isnan(loop.best_val) || progress.val_loss < loop.best_val) {
           loop.best_val = progress.val_loss;
+          if (config.restore_best) {
+            loop.best_weights = weightsBlob(*model);
+            loop.best_step = loop.step;
+          }
         }
         if (progress.val_loss < loop.reference_val * (1.0 - config.min_relative_improvement)) {
           loop.reference_val = progress.val_loss;
@@ -563,9 +581,16 @@ TrainingResult train(const TrainingSet& set, const TrainingConfig& config,
   }
   checkpoint();
   const double seconds = elapsed();
-  return TrainingResult{
+  int64_t restored_step = 0;
+  if (config.restore_best && !loop.best_weights.empty()) {
+    model.emplace(modelFromHeader(modelHeader(*model), loop.best_weights, "the best weights"));
+    restored_step = loop.best_step;
+  }
+  TrainingResult result{
       std::move(*model), loop.step,           seconds,       stop_reason,
       loop.best_val,     loop.lr_decay_steps, loop.last_val, std::move(loop.evaluations)};
+  result.restored_step = restored_step;
+  return result;
 }
 
 }  // namespace ftncfm::models

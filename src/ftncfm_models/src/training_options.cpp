@@ -69,6 +69,7 @@ const std::map<std::string, Setter>& setters() {
       {"guide_of", [](auto& o, const auto& v) { o.guide_of = count(v); }},
       {"guide_fraction", [](auto& o, const auto& v) { o.guide_fraction = number(v); }},
       {"augment_shift", [](auto& o, const auto& v) { o.config.augment_shift_pixels = integer(v); }},
+      {"restore_best", [](auto& o, const auto& v) { o.config.restore_best = switchValue(v); }},
       {"log_every", [](auto& o, const auto& v) { o.config.log_every = count(v); }},
       {"checkpoint_every", [](auto& o, const auto& v) { o.config.checkpoint_every = count(v); }},
       {"image_encoder", [](auto& o, const auto& v) { o.config.model.image_encoder = v; }},

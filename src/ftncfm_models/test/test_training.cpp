@@ -149,6 +149,53 @@ TEST_F(TrainingTest, SameSeedSameResultOtherSeedDiffers) {
   EXPECT_NE(a.model.flatParameters(), c.model.flatParameters());
 }
 
+// restore_best keeps the weights of the best evaluation: exactly the weights of the same run
+// stopped at that step, and the same again after an interruption and a resume.
+TEST_F(TrainingTest, RestoreBestKeepsTheBestEvaluationsWeights) {
+  const Dataset data = test::tinyDataset(6, 8, 1);
+  auto config = tinyConfig();
+  config.budget_steps = 40;
+  config.eval_every = 2;
+  config.learning_rate = 2e-2;  // a noisy validation curve: its minimum is not the last step
+  const auto plain = train(data, config);
+  config.restore_best = true;
+  const auto best = train(data, config);
+  EXPECT_EQ(best.steps, 40);
+  EXPECT_EQ(best.final_val_loss, plain.final_val_loss);  // the training itself is unchanged
+  int64_t best_step = 0;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& e : best.evaluations) {
+    if (e.val_loss < lowest) {
+      lowest = e.val_loss;
+      best_step = e.step;
+    }
+  }
+  ASSERT_LT(best_step, 40) << "the setup must overfit for the test to mean anything";
+  EXPECT_EQ(best.restored_step, best_step);
+  EXPECT_EQ(best.best_val_loss, lowest);
+  EXPECT_EQ(plain.restored_step, 0);
+  EXPECT_NE(best.model.flatParameters(), plain.model.flatParameters());
+  auto stopped = config;
+  stopped.restore_best = false;
+  stopped.budget_steps = best_step;
+  EXPECT_EQ(best.model.flatParameters(), train(data, stopped).model.flatParameters());
+
+  const std::string state = interruptedAt(data, config, best_step + 2, 2);
+  auto resumed_config = config;
+  resumed_config.resume_from = state;
+  const auto resumed = train(data, resumed_config);
+  EXPECT_EQ(resumed.restored_step, best_step);
+  EXPECT_EQ(resumed.model.flatParameters(), best.model.flatParameters());
+  resumed_config.restore_best =
+      false;  // the state kept the best weights: a plain run may not use it
+  try {
+    train(data, resumed_config);
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("restore_best on"), std::string::npos) << error.what();
+  }
+}
+
 TEST_F(TrainingTest, StopsByTheConvergenceRuleAndReportsProgress) {
   const Dataset data = test::tinyDataset(4, 6, 1);
   auto config = tinyConfig();

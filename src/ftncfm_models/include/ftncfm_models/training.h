@@ -49,6 +49,10 @@ struct TrainingConfig {
   // Augmentation: each training image is shifted by up to this many pixels in x and y (edge
   // pixels repeated); 0 = off.
   int augment_shift_pixels = 0;
+  // Early stopping's classical form: the weights of the evaluation with the lowest validation
+  // loss replace the last ones at the end (a small training set overfits long before the
+  // convergence rule stops it). Training itself, and its length, are unchanged.
+  bool restore_best = false;
   int64_t log_every = 50;  // steps between progress reports
   // Calls tuneMallocForTorch() (process-wide, see malloc_tuning.h): 2-2.5x faster steps here.
   bool tune_malloc = true;
@@ -91,14 +95,16 @@ struct TrainingSet {
 };
 
 struct TrainingResult {
-  PolicyModel model;  // the final weights
+  PolicyModel model;  // the final weights (restore_best: the best evaluation's)
   int64_t steps = 0;
   double seconds = 0.0;     // wall time of this and all resumed-from runs together
   std::string stop_reason;  // "converged", "step_cap" or "budget"
   double best_val_loss = std::numeric_limits<double>::quiet_NaN();
   std::vector<int64_t> lr_decay_steps;  // the step of each learning-rate decay
-  double final_val_loss = std::numeric_limits<double>::quiet_NaN();
+  double final_val_loss = std::numeric_limits<double>::quiet_NaN();  // the last evaluation's
   std::vector<TrainingProgress> evaluations;
+  // restore_best: the step whose weights `model` holds (the best evaluation); 0: the last ones.
+  int64_t restored_step = 0;
 };
 
 // Throws Cancelled when `cancel` is set, after writing the training state of the last whole step

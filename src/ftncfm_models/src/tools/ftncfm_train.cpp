@@ -44,6 +44,8 @@ constexpr char kUsage[] = R"(usage: ftncfm_train --data CACHE --out CHECKPOINT [
   --guide-of N            guide model: train exactly guide-fraction x N steps (N = the standard
   --guide-fraction X        budget's step count; default fraction 0.10)
   --augment-shift N       random image shifts of up to N pixels (default 0)
+  --restore-best true|false  keep the weights of the best validation evaluation, not the last
+                          (default false; the run's length is unchanged)
   --log-every N
   --image-encoder cnn_patches|cnn_keypoints|film_keypoints  --image-size N
   --film-condition mean|ordered   (film_keypoints: what FiLM is conditioned on)
@@ -76,6 +78,7 @@ nlohmann::json recipeJson(const ftncfm::models::TrainingConfig& c) {
           {"lr_decay_latest_step", c.lr_decay_latest_step},
           {"budget_steps", c.budget_steps},
           {"augment_shift", c.augment_shift_pixels},
+          {"restore_best", c.restore_best},
           {"model", ftncfm::models::configJson(c.model)}};
 }
 
@@ -206,6 +209,7 @@ int main(int argc, char** argv) {
                                 {"stop_reason", result.stop_reason},
                                 {"best_val_loss", result.best_val_loss},
                                 {"final_val_loss", result.final_val_loss},
+                                {"restored_step", result.restored_step},
                                 {"parameter_count", result.model.parameterCount()},
                                 {"threads", config.threads},
                                 {"seed", config.seed},
