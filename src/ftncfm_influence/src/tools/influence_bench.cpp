@@ -194,10 +194,13 @@ int main(int argc, char** argv) {
     lissa.seed = seed;
     std::vector<double> s_val_times;
     at::Tensor s_val;
+    double s_val_scale = 0.0;  // the auto scale s it used (it depends on the guide: issue 16)
     for (int r = 0; r < (python_side ? repeats : 1); ++r) {
       const auto start = std::chrono::steady_clock::now();
-      s_val = fi::taskInverseHvp(problem, train, validation, lissa).solution;
+      const auto solved = fi::taskInverseHvp(problem, train, validation, lissa);
       s_val_times.push_back(secondsSince(start));
+      s_val = solved.solution;
+      s_val_scale = solved.scale;
     }
     // Scoring, timed twice on the C++ side: through the pipeline's adapter (each chunk encoded
     // from the data set) and on inputs encoded once (the work the Python side does). Runs before
@@ -396,6 +399,7 @@ int main(int argc, char** argv) {
              "s_val's cost does not grow with N.";
     json j;
     j["s_val_seconds"] = fastest(s_val_times);
+    j["s_val_scale"] = s_val_scale;
     j["cpp_samples_per_second"] = cpp_rate;
     if (python_side) {
       j["python_samples_per_second"] = python_rate;
