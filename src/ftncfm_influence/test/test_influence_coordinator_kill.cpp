@@ -92,10 +92,5 @@ TEST(InfluenceCoordinatorKill, ARelaunchedCoordinatorResumesFromItsJournal) {
 }  // namespace ftncfm::influence
 
 int main(int argc, char** argv) {
-  ftncfm::test::useOwnMasterPort();
-  ::testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_influence_coordinator_kill", ros::init_options::NoRosout);
-  const int status = RUN_ALL_TESTS();
-  ros::shutdown();
-  return status;
+  return ftncfm::test::runOwnMasterTests(argc, argv, "test_influence_coordinator_kill");
 }

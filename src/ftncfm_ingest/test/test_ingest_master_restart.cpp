@@ -58,10 +58,5 @@ TEST(IngestMasterRestart, AnIdleNodeWhoseMasterRestartsExitsNonZeroSayingWhy) {
 }  // namespace ftncfm::ingest
 
 int main(int argc, char** argv) {
-  ftncfm::test::useOwnMasterPort();
-  ::testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_ingest_master_restart", ros::init_options::NoRosout);
-  const int status = RUN_ALL_TESTS();
-  ros::shutdown();
-  return status;
+  return ftncfm::test::runOwnMasterTests(argc, argv, "test_ingest_master_restart");
 }

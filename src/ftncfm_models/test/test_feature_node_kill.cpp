@@ -103,10 +103,5 @@ TEST(FeatureNodeKill, ARelaunchedNodeComputesTheSameFeatures) {
 }  // namespace ftncfm::models
 
 int main(int argc, char** argv) {
-  ftncfm::test::useOwnMasterPort();
-  ::testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_feature_node_kill", ros::init_options::NoRosout);
-  const int status = RUN_ALL_TESTS();
-  ros::shutdown();
-  return status;
+  return ftncfm::test::runOwnMasterTests(argc, argv, "test_feature_node_kill");
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <ros/master.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -102,6 +103,17 @@ inline bool restartOwnMaster(std::unique_ptr<ChildGroup>& master, double timeout
   if (!waitUntil([] { return !ros::master::check(); }, timeout_s)) return false;
   master = startOwnMaster(timeout_s);
   return master != nullptr;
+}
+
+// The main() of such a test: the port set before ros::init (which reads ROS_MASTER_URI), no
+// rosout (the master is started by the test itself), then every test.
+inline int runOwnMasterTests(int argc, char** argv, const std::string& name) {
+  useOwnMasterPort();
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, name, ros::init_options::NoRosout);
+  const int status = RUN_ALL_TESTS();
+  ros::shutdown();
+  return status;
 }
 
 }  // namespace ftncfm::test
