@@ -46,6 +46,19 @@ inline std::vector<double> referenceScores(
   return scores;
 }
 
+// The test configuration (test/influence_coordinator_test.yaml's job) as parameters of a
+// coordinator the test starts itself; no_worker_timeout long, so only the fault under test ends
+// a job.
+inline void setTinyCoordinatorParams(const std::string& ns = "/influence_coordinator/") {
+  ros::param::set(ns + "chunk_size", 4);
+  ros::param::set(ns + "chunks_per_shard", 2);
+  ros::param::set(ns + "heartbeat_timeout", 2.0);
+  ros::param::set(ns + "no_worker_timeout", 120.0);
+  ros::param::set(ns + "retry_after", 0.2);
+  ros::param::set(ns + "lissa/power_iterations", 5);
+  ros::param::set(ns + "lissa/power_batch_size", 16);
+}
+
 inline std::vector<double> scoresOf(const influence::InfluenceResults& results) {
   std::vector<double> scores;
   for (const auto& row : results.records) scores.push_back(row.base_score);

@@ -36,13 +36,7 @@ TEST(InfluenceCoordinatorKill, ARelaunchedCoordinatorResumesFromItsJournal) {
   ros::start();
 
   const std::string ns = "/influence_coordinator/";
-  ros::param::set(ns + "chunk_size", 4);
-  ros::param::set(ns + "chunks_per_shard", 2);
-  ros::param::set(ns + "heartbeat_timeout", 2.0);
-  ros::param::set(ns + "no_worker_timeout", 120.0);
-  ros::param::set(ns + "retry_after", 0.2);
-  ros::param::set(ns + "lissa/power_iterations", 5);
-  ros::param::set(ns + "lissa/power_batch_size", 16);
+  test::setTinyCoordinatorParams(ns);  // no_worker_timeout 120 s: only the fault ends a job
   // Half a second per chunk, one second per shard: several shards are journalled, several open.
   test::ChildGroup worker({WORKER_BIN, "_work_dir:=" + dir.file("worker"), "_chunk_delay:=0.5",
                            "_heartbeat_rate:=10.0", "_poll_period:=0.2"});

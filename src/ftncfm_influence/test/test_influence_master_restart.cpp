@@ -25,13 +25,7 @@ TEST(InfluenceMasterRestart, AJobWhoseMasterRestartsIsAbortedWithTheReason) {
   ros::start();
 
   const std::string ns = "/influence_coordinator/";
-  ros::param::set(ns + "chunk_size", 4);
-  ros::param::set(ns + "chunks_per_shard", 2);
-  ros::param::set(ns + "heartbeat_timeout", 2.0);
-  ros::param::set(ns + "no_worker_timeout", 120.0);  // the reason must be the restart, not this
-  ros::param::set(ns + "retry_after", 0.2);
-  ros::param::set(ns + "lissa/power_iterations", 5);
-  ros::param::set(ns + "lissa/power_batch_size", 16);
+  test::setTinyCoordinatorParams(ns);  // no_worker_timeout 120 s: only the fault ends a job
   test::ChildGroup coordinator({COORDINATOR_BIN});
   // 12 chunks of one second: the job is still scoring when the master goes.
   test::ChildGroup worker({WORKER_BIN, "_work_dir:=" + dir.file("worker"), "_chunk_delay:=1.0",
