@@ -7,7 +7,7 @@ guide-model key (j50_cosine_cg, seed_spearman and their _repeats4 forms) and for
 scale and validation loss, the value per seed, the mean, min and max. The four exact keys come
 from small models that do not depend on the guide: they are checked to be equal in every run.
 
-    influence_validation_seeds.py RUN.json... --default-seed 42 --out docs/results/influence_validation.json
+    influence_validation_seeds.py RUN.json... --default-seed 42 --out docs/results/influence_validation.json [--commit SHA]
 """
 import argparse
 import json
@@ -30,7 +30,7 @@ def spread(values):
     return {"mean": statistics.fmean(values), "min": min(values), "max": max(values)}
 
 
-def summarize(runs, default_seed):
+def summarize(runs, default_seed, commit=None):
     by_seed = {}
     for run in runs:
         seed = guide_seed(run)
@@ -64,6 +64,7 @@ def summarize(runs, default_seed):
         "default_seed": default_seed,
         "keys": keys,
         "guide": guides,
+        "commit": commit,
         "note": ("each guide trained by its own influence_validation run (--guide-seed S, the same "
                  "data, budget, LiSSA seeds and threads); the top-level keys are the default "
                  "seed's run"),
@@ -76,13 +77,14 @@ def main(argv):
     parser.add_argument("runs", nargs="+")
     parser.add_argument("--default-seed", type=int, default=42)
     parser.add_argument("--out", required=True)
+    parser.add_argument("--commit", help="the commit whose build made the runs")
     args = parser.parse_args(argv)
     runs = []
     for path in args.runs:
         with open(path) as f:
             runs.append(json.load(f))
     try:
-        out = summarize(runs, args.default_seed)
+        out = summarize(runs, args.default_seed, args.commit)
     except (ValueError, KeyError) as error:
         sys.exit("influence_validation_seeds: %s" % error)
     with open(args.out, "w") as f:

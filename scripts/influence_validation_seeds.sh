@@ -6,7 +6,8 @@
 # ingested into DATA/demo.ftds when missing. Resumable: a seed whose JSON exists is kept.
 #   bash scripts/with-ros.sh bash scripts/influence_validation_seeds.sh
 # Environment: SEEDS (default "42 123 1024"; the first is the default guide seed), THREADS (2),
-#   FTNCFM_DATA (data), OUT (DATA/influence_validation), RESULT (docs/results/influence_validation.json)
+#   FTNCFM_DATA (data), OUT (DATA/influence_validation), RESULT (docs/results/influence_validation.json),
+#   COMMIT (default: HEAD; the commit whose build made kept runs, when they predate HEAD)
 set -eo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${ROS_DEVEL_DIR:-$root/devel}/lib"
@@ -37,6 +38,8 @@ for seed in $seeds; do
   mv "$out/seed$seed.json.partial" "$out/seed$seed.json"
 done
 first="${seeds%% *}"
+commit="$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+git -C "$root" diff --quiet HEAD 2>/dev/null || commit="$commit+dirty"
 /usr/bin/python3 "$root/scripts/influence_validation_seeds.py" "${runs[@]}" --default-seed "$first" \
-  --out "$result"
+  --out "$result" --commit "${COMMIT:-$commit}"
 log "wrote $result"

@@ -70,9 +70,10 @@ def problems():
             paths.append(os.path.join(tmp, "seed%d.json" % r["guide_model"]["seed"]))
             json.dump(r, open(paths[-1], "w"))
         out = os.path.join(tmp, "out.json")
-        main(paths + ["--out", out])
-        if json.load(open(out))["over_guide_seeds"]["default_seed"] != 42:
-            found.append("main did not write the summary")
+        main(paths + ["--out", out, "--commit", "abc1234"])
+        written = json.load(open(out))["over_guide_seeds"]
+        if written["default_seed"] != 42 or written["commit"] != "abc1234":
+            found.append("main did not write the summary with its commit")
     return found
 
 
