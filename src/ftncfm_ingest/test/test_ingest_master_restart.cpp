@@ -2,10 +2,14 @@
 // roscpp never registers again with a new master, so the node would be out of reach for good
 // while its process lives (respawn never notices). Every JobActionServer node now notices (an
 // IdleMasterWatch), logs why naming the master, and exits with kExitMasterRestarted. The test
-// runs its own master and the node, restarts the master and waits for the node to exit.
+// runs its own master and the node, restarts the master and waits for the node to exit. A master
+// that is only away (stopped, then continued: a network that drops and comes back) must not end
+// the node: it is waited for.
 #include <ftncfm_msgs/IngestBagsAction.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <ros/service.h>
+#include <signal.h>
 
 #include <fstream>
 #include <sstream>
@@ -52,6 +56,35 @@ TEST(IngestMasterRestart, AnIdleNodeWhoseMasterRestartsExitsNonZeroSayingWhy) {
   EXPECT_NE(output.find("nothing can reach its action /ingest_node/ingest_bags"), std::string::npos)
       << output;
   EXPECT_NE(output.find("respawn=\"true\""), std::string::npos) << output;
+}
+
+TEST(IngestMasterRestart, AnIdleNodeWaitsForAMasterThatIsOnlyAway) {
+  test::TempDir dir("ingest_master_away");
+  auto master = test::startOwnMaster(120.0);
+  ASSERT_TRUE(master) << "no master";
+  ros::start();
+  const std::string log = dir.file("ingest_node.log");
+  test::ChildGroup node({INGEST_NODE_BIN, "__name:=ingest_node", "_serve_action:=true"}, log);
+  test::ActionTestClient<ftncfm_msgs::IngestBagsAction> client("/ingest_node/ingest_bags");
+  ASSERT_TRUE(client.connect(120.0)) << "ingest_node did not come up: " << readFile(log);
+
+  // Stopped for three of the watch's one-second looks: its look-up gets no answer while the
+  // master is away. The node must neither exit nor decide that the master was restarted.
+  master->signal(SIGSTOP);
+  EXPECT_FALSE(node.waitExit(3.0)) << "it exited while the master was away: " << readFile(log);
+  master->signal(SIGCONT);
+  ASSERT_TRUE(test::waitUntil([] { return ros::master::check(); }, 120.0)) << "master not back";
+  EXPECT_FALSE(node.waitExit(0.0)) << "it exited when the master came back: " << readFile(log);
+  // Still registered with the master that came back (its look-up of the node's own service).
+  EXPECT_TRUE(ros::service::exists("/ingest_node/get_loggers", false));
+  EXPECT_EQ(readFile(log).find("was restarted under this node"), std::string::npos)
+      << readFile(log);
+
+  // And its watch still works: a real restart afterwards ends it as in the test above.
+  ASSERT_TRUE(test::restartOwnMaster(master, 120.0)) << "the master did not restart";
+  const auto status = node.waitExit(120.0);
+  ASSERT_TRUE(status) << "the node still runs after the restart: " << readFile(log);
+  EXPECT_EQ(*status, ftncfm_ros::kExitMasterRestarted) << readFile(log);
 }
 
 }  // namespace

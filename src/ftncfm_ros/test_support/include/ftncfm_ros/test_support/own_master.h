@@ -52,6 +52,10 @@ class ChildGroup {
     ::waitpid(pid_, nullptr, 0);
     pid_ = -1;
   }
+  // Sends `sig` to the child's group (SIGSTOP / SIGCONT: a process that is away, not gone).
+  void signal(int sig) {
+    if (group_ > 0) ::kill(-group_, sig);
+  }
   // The child's exit status once it has exited by itself within timeout_s (128 + N: killed by
   // signal N, as a shell says), nullopt while it still runs.
   std::optional<int> waitExit(double timeout_s) {
