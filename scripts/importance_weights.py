@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Importance weights for training a coreset on the real distribution (docs/models.md).
 
-usage: importance_weights.py MANIFEST OUT_JSON
+usage: importance_weights.py [--task-balanced] MANIFEST OUT_JSON
 
 MANIFEST is a coreset manifest (docs/distill.md: samples[].id, .task, .probability; tasks,
 budgets, real_samples). OUT_JSON gets {"sample id": w} with w = 1 / (n_task p), normalized to
@@ -12,6 +12,10 @@ The manifest records the real sample count only in total (real_samples); a task'
 is that total split over the tasks in proportion to their budgets (stage 3 gives every task the
 share ratio x n_task). The common factor cancels in the normalization, so what decides the
 weights is 1 / (budget_task p), the exact coreset estimator over the pooled real samples.
+
+--task-balanced writes w = 1 / (coreset samples of the task) instead, normalized to mean 1: every
+task weighs the same in the training loss whatever its budget (stage 3 gives short-episode tasks
+such as reach a smaller one), and within a task every sample weighs the same.
 """
 import json
 import math
@@ -43,14 +47,34 @@ def importance_weights(manifest):
     return {sample_id: w / mean for sample_id, w in raw.items()}
 
 
+def task_balanced_weights(manifest):
+    """{sample id: weight}, 1 / (the task's coreset samples), mean 1; raises ValueError."""
+    counts = {}
+    for sample in manifest["samples"]:
+        counts[sample["task"]] = counts.get(sample["task"], 0) + 1
+    raw = {}
+    for sample in manifest["samples"]:
+        if sample["id"] in raw:
+            raise ValueError(f"sample {sample['id']} appears twice")
+        raw[sample["id"]] = 1.0 / counts[sample["task"]]
+    if not raw:
+        raise ValueError("the manifest has no samples")
+    mean = sum(raw.values()) / len(raw)
+    return {sample_id: w / mean for sample_id, w in raw.items()}
+
+
 def main(argv):
-    if len(argv) != 3:
+    args = argv[1:]
+    make = importance_weights
+    if args[:1] == ["--task-balanced"]:
+        make, args = task_balanced_weights, args[1:]
+    if len(args) != 2:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
         return 2
-    manifest_path, out_path = argv[1], argv[2]
+    manifest_path, out_path = args
     try:
         with open(manifest_path) as f:
-            weights = importance_weights(json.load(f))
+            weights = make(json.load(f))
     except (OSError, ValueError, KeyError, TypeError) as error:
         print(f"importance_weights: {manifest_path}: {error!r}", file=sys.stderr)
         return 2

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Checks scripts/importance_weights.py on made-up manifests: uniform p gives weight 1 for every
 sample, weights are 1 / (n_task p) normalized to mean 1 (n_task: real_samples split by the
-budgets), a probability of 0 is refused, and the command writes the JSON ftncfm_train reads.
+budgets), a probability of 0 is refused, task-balanced weights give every task the same total,
+and the command writes the JSON ftncfm_train reads in both modes.
 Usage: test_importance_weights.py [JUNIT_XML]"""
 import json
 import math
@@ -12,7 +13,7 @@ import tempfile
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from importance_weights import importance_weights  # noqa: E402
+from importance_weights import importance_weights, task_balanced_weights  # noqa: E402
 from junit import report_check  # noqa: E402
 
 
@@ -46,6 +47,14 @@ def main():
         else:
             raise AssertionError(f"probability {bad} accepted")
 
+    # Task-balanced: 3 samples of a, 1 of b; each task's total is the same, mean 1.
+    unequal = manifest([("a", 0.1)] * 3 + [("b", 0.9)], ["a", "b"], [3, 1], 40)
+    balanced = task_balanced_weights(unequal)
+    assert math.isclose(sum(balanced.values()) / len(balanced), 1.0), balanced
+    total_a = sum(balanced[f"coreset/{k}/0"] for k in range(3))
+    assert math.isclose(total_a, balanced["coreset/3/0"]), balanced
+    assert math.isclose(balanced["coreset/3/0"], 2.0), balanced  # raw 1 against mean 0.5
+
     with tempfile.TemporaryDirectory() as tmp:
         path, out = os.path.join(tmp, "manifest.json"), os.path.join(tmp, "weights.json")
         with open(path, "w") as f:
@@ -54,6 +63,12 @@ def main():
                        check=True, stdout=subprocess.DEVNULL)
         with open(out) as f:
             assert json.load(f) == weights
+        with open(path, "w") as f:
+            json.dump(unequal, f)
+        subprocess.run([sys.executable, os.path.join(here, "importance_weights.py"),
+                        "--task-balanced", path, out], check=True, stdout=subprocess.DEVNULL)
+        with open(out) as f:
+            assert json.load(f) == balanced
     print("test_importance_weights: all checks passed")
     return 0
 
