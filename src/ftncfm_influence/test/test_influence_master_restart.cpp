@@ -107,6 +107,47 @@ TEST(InfluenceMasterRestart, AJobWhoseMasterRestartsIsAbortedWithTheReasonThenRe
   EXPECT_FALSE(fs::exists(journal));
 }
 
+// The master killed and not started again: after no_worker_timeout without it the goal ends
+// (ABORTED, the reason) instead of waiting for a master that may never come.
+TEST(InfluenceMasterRestart, AJobWhoseMasterStaysAwayIsAbortedWithTheReason) {
+  test::TempDir dir("influence_master_away");
+  const test::ModelFixtureFiles files = test::writeModelFixture(dir.file("fixture"));
+  auto master = test::startOwnMaster(120.0);
+  ASSERT_TRUE(master) << "no master";
+  ros::start();
+  const std::string ns = "/influence_coordinator/";
+  test::setTinyCoordinatorParams(ns);
+  ros::param::set(ns + "no_worker_timeout", 3.0);  // also the limit for an unreachable master
+  test::ChildGroup coordinator({COORDINATOR_BIN});
+  test::ChildGroup worker({WORKER_BIN, "_work_dir:=" + dir.file("worker"), "_chunk_delay:=1.0",
+                           "_heartbeat_rate:=10.0", "_poll_period:=0.2"});
+  test::ScoreClient client(ns + "score_influence");
+  ASSERT_TRUE(client.connect(120.0));
+  const std::string output = dir.file("out/influence.json");
+  client.send(test::tinyGoal(files, output));
+  ASSERT_TRUE(client.waitForFeedback(
+      [](const auto& feedback) {
+        for (const auto& f : feedback) {
+          if (f.progress.stage == "scoring") return true;
+        }
+        return false;
+      },
+      120.0));
+
+  master->kill();  // gone, and nothing starts it again
+
+  ASSERT_TRUE(client.wait(120.0)) << "the job waited for ever for its master";
+  EXPECT_EQ(client.state(), actionlib::SimpleClientGoalState::ABORTED);
+  const std::string error = client.result()->error;
+  EXPECT_NE(error.find("the ROS master at http://127.0.0.1:" + test::ownMasterPort() +
+                       " has been unreachable for "),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("start the master again, then this node and its workers"), std::string::npos)
+      << error;
+  EXPECT_FALSE(fs::exists(output));
+}
+
 }  // namespace
 }  // namespace ftncfm::influence
 
