@@ -12,6 +12,8 @@ lissa:
   power_iterations: 20   # steps of the eigenvalue estimate
   power_batch_size: 256  # samples the eigenvalue estimate probes
   hessian: gauss_newton  # gauss_newton (PSD, default) or exact (double backward)
+  gauss_newton_jvp: forward_mode  # J v of the Gauss-Newton products: forward_mode (exact to rounding) | forward_difference (one plain forward pass) | central_difference (two)
+  jvp_relative_step: 1.0e-5       # difference JVPs: the step moves the parameters by this fraction of their norm
   seed: 0                # every task uses seed (batch_tasks), or task t seed + t; the goal's seed replaces it
 batch_tasks: true        # all tasks' s_val in one solve: shared minibatches and scale estimate, bitwise each task alone with seed
 

@@ -46,8 +46,8 @@ LissaParams withSeed(LissaParams p, uint64_t seed) {
   return p;
 }
 
-at::Tensor directionTensor(const std::vector<float>& values, size_t parameters, at::ScalarType dtype,
-                           const char* what) {
+at::Tensor directionTensor(const std::vector<float>& values, size_t parameters,
+                           at::ScalarType dtype, const char* what) {
   if (values.size() != parameters) {
     throw std::invalid_argument(std::string(what) + " has " + std::to_string(values.size()) +
                                 " entries, the model has " + std::to_string(parameters) +
@@ -59,7 +59,8 @@ at::Tensor directionTensor(const std::vector<float>& values, size_t parameters, 
 }
 
 // Chunked directional derivatives over the positions of a list (the layout score() documents).
-std::vector<double> chunkedDerivatives(const RegressionProblem& problem, const at::Tensor& direction,
+std::vector<double> chunkedDerivatives(const RegressionProblem& problem,
+                                       const at::Tensor& direction,
                                        const std::vector<int64_t>& indices,
                                        const influence::ScoringOptions& options,
                                        const InfluenceEngine::ChunkCallback& after_chunk) {

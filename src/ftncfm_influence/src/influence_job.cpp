@@ -38,6 +38,9 @@ void InfluenceJobParams::validateOptions() const {
   if (lissa.power_batch_size <= 0) {
     throw std::invalid_argument("lissa power_batch_size must be positive");
   }
+  if (!(lissa.jvp_relative_step > 0 && lissa.jvp_relative_step < 1)) {
+    throw std::invalid_argument("lissa jvp_relative_step must be in (0, 1)");
+  }
 }
 
 ScoringOptions InfluenceJobParams::scoringOptions() const {

@@ -33,6 +33,10 @@ const std::map<std::string, Setter>& setters() {
       {"lissa/power_batch_size",
        [](auto& p, const auto& v) { p.lissa.power_batch_size = integer(v); }},
       {"lissa/hessian", [](auto& p, const auto& v) { p.lissa.hessian = hessianKindFromName(v); }},
+      {"lissa/gauss_newton_jvp",
+       [](auto& p, const auto& v) { p.lissa.gauss_newton_jvp = gaussNewtonJvpFromName(v); }},
+      {"lissa/jvp_relative_step",
+       [](auto& p, const auto& v) { p.lissa.jvp_relative_step = number(v); }},
       {"lissa/seed",
        [](auto& p, const auto& v) {
          const long long seed = integer(v);

@@ -21,6 +21,8 @@ json toJson(const LissaParams& s) {
           {"power_iterations", s.power_iterations},
           {"power_batch_size", s.power_batch_size},
           {"hessian", hessianKindName(s.hessian)},
+          {"gauss_newton_jvp", gaussNewtonJvpName(s.gauss_newton_jvp)},
+          {"jvp_relative_step", s.jvp_relative_step},
           {"seed", s.seed}};
 }
 
@@ -35,6 +37,9 @@ LissaParams lissaFromJson(const json& j) {
   s.power_iterations = j.at("power_iterations");
   s.power_batch_size = j.at("power_batch_size");
   s.hessian = hessianKindFromName(j.at("hessian").get<std::string>());
+  // Files written before the JVP choice existed used forward mode.
+  s.gauss_newton_jvp = gaussNewtonJvpFromName(j.value("gauss_newton_jvp", "forward_mode"));
+  s.jvp_relative_step = j.value("jvp_relative_step", s.jvp_relative_step);
   s.seed = j.at("seed");
   return s;
 }

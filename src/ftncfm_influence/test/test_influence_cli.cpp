@@ -103,10 +103,11 @@ TEST(InfluenceOptions, EveryNameSetsItsFieldAndBadValuesNameTheOption) {
   EXPECT_EQ(p.tasks, (std::vector<std::string>{"a", "b"}));
   for (const std::string& name : influenceOptionNames()) {
     InfluenceJobParams scratch;
-    const std::string value = name == "lissa/hessian"    ? "gauss_newton"
-                              : name == "scoring_method" ? "exact"
-                              : name == "batch_tasks"    ? "false"
-                                                         : "1";
+    const std::string value = name == "lissa/hessian"            ? "gauss_newton"
+                              : name == "lissa/gauss_newton_jvp" ? "forward_difference"
+                              : name == "scoring_method"         ? "exact"
+                              : name == "batch_tasks"            ? "false"
+                                                                 : "1";
     EXPECT_NO_THROW(setInfluenceOption(scratch, name, {value})) << name;
   }
   try {
@@ -119,6 +120,13 @@ TEST(InfluenceOptions, EveryNameSetsItsFieldAndBadValuesNameTheOption) {
   EXPECT_THROW(setInfluenceOption(p, "no_such", {"1"}), std::invalid_argument);
   setInfluenceOption(p, "elite_fraction", {"1.5"});
   EXPECT_THROW(p.validateOptions(), std::invalid_argument);
+  InfluenceJobParams jvp;
+  setInfluenceOption(jvp, "lissa/gauss_newton_jvp", {"central_difference"});
+  EXPECT_EQ(jvp.lissa.gauss_newton_jvp, GaussNewtonJvp::kCentralDifference);
+  EXPECT_THROW(setInfluenceOption(jvp, "lissa/gauss_newton_jvp", {"reverse"}),
+               std::invalid_argument);
+  setInfluenceOption(jvp, "lissa/jvp_relative_step", {"0"});
+  EXPECT_THROW(jvp.validateOptions(), std::invalid_argument);
 }
 
 TEST_F(InfluenceCliTest, WritesTheLibrarysResultsBitForBit) {

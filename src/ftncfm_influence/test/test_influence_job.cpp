@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 #include "ftncfm_core/blob_cache.h"
@@ -132,6 +133,37 @@ TEST_F(InfluenceJobTest, ResultsFileRoundTripsExactly) {
   }
 }
 
+// The Gauss-Newton JVP is part of the recorded settings; a file from before it existed reads as
+// forward mode, which is what every such file used.
+TEST_F(InfluenceJobTest, ResultsRecordTheGaussNewtonJvp) {
+  auto params = test::tinyJobParams(files_);
+  params.lissa.gauss_newton_jvp = GaussNewtonJvp::kForwardDifference;
+  params.lissa.jvp_relative_step = 3e-4;
+  InfluenceScoringJob job(params, {}, CancelToken());
+  job.scoreAllLocally("a", CancelToken());
+  const std::string path = dir_ + "/out/jvp.json";
+  writeInfluenceResults(job.results(1.0), path);
+  const InfluenceResults back = readInfluenceResults(path);
+  EXPECT_EQ(back.lissa.gauss_newton_jvp, GaussNewtonJvp::kForwardDifference);
+  EXPECT_DOUBLE_EQ(back.lissa.jvp_relative_step, 3e-4);
+
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  for (const std::string key : {"\"gauss_newton_jvp\"", "\"jvp_relative_step\""}) {
+    const size_t at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    text.erase(at, text.find(',', at) + 1 - at);  // the key, its value and its comma
+  }
+  const std::string old_path = dir_ + "/out/old.json";
+  std::ofstream(old_path) << text;
+  const InfluenceResults old = readInfluenceResults(old_path);
+  EXPECT_EQ(old.lissa.gauss_newton_jvp, GaussNewtonJvp::kForwardMode);
+  EXPECT_DOUBLE_EQ(old.lissa.jvp_relative_step, LissaParams{}.jvp_relative_step);
+}
+
 TEST_F(InfluenceJobTest, BadRequestsAreClearErrors) {
   auto unknown = test::tinyJobParams(files_);
   unknown.tasks = {"task_z"};
@@ -166,8 +198,8 @@ TEST_F(InfluenceJobTest, BadRequestsAreClearErrors) {
   EXPECT_THROW(job.results(0), std::logic_error);
 }
 
-// issue 16: all tasks' s_val in one solve equal each task solved alone with the same seed (bitwise);
-// per-task seeds (batch_tasks false) are the other, earlier layout.
+// issue 16: all tasks' s_val in one solve equal each task solved alone with the same seed
+// (bitwise); per-task seeds (batch_tasks false) are the other, earlier layout.
 TEST_F(InfluenceJobTest, BatchedSvalEqualsTaskByTask) {
   const auto params = test::tinyJobParams(files_);
   ASSERT_TRUE(params.batch_tasks);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "ftncfm_influence/influence_errors.h"
+#include "parameter_shift.h"
 #include "torch_lite.h"
 
 namespace ftncfm::influence {
@@ -50,7 +51,38 @@ at::Tensor innerProduct(const std::vector<at::Tensor>& parts, const std::vector<
   return inner;
 }
 
+// J v for every v of vs by differences of plain forward passes (no graph). Forward difference:
+// f(theta + h v) here, minus f(theta) (the caller's graph outputs) later; central: the whole
+// quotient. Run before the caller's graph is built: the parameters move in place and are put
+// back bit for bit, which would invalidate a graph that saved them.
+std::vector<at::Tensor> differenceJvps(const RegressionProblem& problem, const at::Tensor& idx,
+                                       const std::vector<at::Tensor>& vs,
+                                       const HessianProduct& product, std::vector<double>& steps) {
+  at::NoGradGuard no_grad;
+  std::vector<at::Tensor> parts(vs.size());
+  steps.assign(vs.size(), 0.0);
+  for (size_t t = 0; t < vs.size(); ++t) {
+    if (at::count_nonzero(vs[t]).item<int64_t>() == 0) continue;  // J 0 = 0, no step
+    steps[t] = differenceStep(problem, vs[t], product.jvp_relative_step);
+    ParameterShift shift(problem, vs[t]);
+    shift.moveTo(steps[t]);
+    parts[t] = problem.predict(idx).detach();
+    if (product.jvp == GaussNewtonJvp::kCentralDifference) {
+      shift.moveTo(-steps[t]);
+      parts[t] = (parts[t] - problem.predict(idx)) / (2.0 * steps[t]);
+    }
+  }
+  return parts;
+}
+
 }  // namespace
+
+HessianProduct hessianProductOf(const LissaParams& params) {
+  HessianProduct product(params.hessian);
+  product.jvp = params.gauss_newton_jvp;
+  product.jvp_relative_step = params.jvp_relative_step;
+  return product;
+}
 
 at::Tensor outputJacobianVectorProduct(const RegressionProblem& problem, const at::Tensor& outputs,
                                        const at::Tensor& v) {
@@ -58,8 +90,8 @@ at::Tensor outputJacobianVectorProduct(const RegressionProblem& problem, const a
   auto w = at::zeros_like(outputs).requires_grad_(true);
   auto vjp = torch::autograd::grad({outputs}, problem.params, {w}, /*retain_graph=*/true,
                                    /*create_graph=*/true, /*allow_unused=*/true);
-  const auto inner = innerProduct(vjp, unflatten(v.to(outputs.scalar_type()), problem.params),
-                                  outputs.options());
+  const auto inner =
+      innerProduct(vjp, unflatten(v.to(outputs.scalar_type()), problem.params), outputs.options());
   if (!inner.requires_grad()) return at::zeros_like(outputs);  // no parameter reaches the outputs
   auto jv = torch::autograd::grad({inner}, {w}, {}, /*retain_graph=*/true, false, true)[0];
   return jv.defined() ? jv.detach() : at::zeros_like(outputs);
@@ -86,16 +118,32 @@ OutputsAndTangent forwardJacobianVectorProduct(const RegressionProblem& problem,
 
 std::vector<at::Tensor> hessianVectorProducts(const RegressionProblem& problem,
                                               const at::Tensor& idx,
-                                              const std::vector<at::Tensor>& vs, HessianKind kind) {
+                                              const std::vector<at::Tensor>& vs,
+                                              const HessianProduct& product) {
   std::vector<at::Tensor> products;
   if (vs.empty()) return products;
+  const bool gauss_newton = product.kind == HessianKind::kGaussNewton;
+  const bool difference = gauss_newton && product.jvp != GaussNewtonJvp::kForwardMode;
+  std::vector<double> steps;
+  std::vector<at::Tensor> differences;
+  if (difference) differences = differenceJvps(problem, idx, vs, product, steps);
   auto outputs = problem.predict(idx);
-  if (kind == HessianKind::kGaussNewton) {
+  if (gauss_newton) {
     // Loss (1/(B k)) sum ||f - y||^2 has output Hessian 2/(B k) I: H_GN v = J^T (2/(B k)) J v,
-    // J v by forward mode (cheaper than the double-backward trick), J^T by the shared graph.
+    // J v by forward mode (cheaper than the double-backward trick) or by differences, J^T by
+    // the shared graph.
     const double factor = 2.0 / static_cast<double>(outputs.numel());
     for (size_t t = 0; t < vs.size(); ++t) {
-      const auto jv = forwardJacobianVectorProduct(problem, idx, vs[t]).jv;
+      at::Tensor jv;
+      if (!difference) {
+        jv = forwardJacobianVectorProduct(problem, idx, vs[t]).jv;
+      } else if (!differences[t].defined()) {
+        jv = at::zeros_like(outputs);
+      } else if (product.jvp == GaussNewtonJvp::kForwardDifference) {
+        jv = (differences[t] - outputs.detach()) / steps[t];
+      } else {
+        jv = differences[t];
+      }
       const bool retain = t + 1 < vs.size();
       products.push_back(flatGradient(
           torch::autograd::grad({outputs}, problem.params, {jv * factor}, retain, false, true),
@@ -106,14 +154,13 @@ std::vector<at::Tensor> hessianVectorProducts(const RegressionProblem& problem,
     auto loss = at::mse_loss(outputs, targets);
     auto grads = torch::autograd::grad({loss}, problem.params, {}, true, true, true);
     for (size_t t = 0; t < vs.size(); ++t) {
-      const auto inner = innerProduct(grads, unflatten(vs[t].to(outputs.scalar_type()),
-                                                       problem.params),
-                                      outputs.options());
+      const auto inner = innerProduct(
+          grads, unflatten(vs[t].to(outputs.scalar_type()), problem.params), outputs.options());
       if (inner.requires_grad()) {
         const bool retain = t + 1 < vs.size();
-        products.push_back(flatGradient(
-            torch::autograd::grad({inner}, problem.params, {}, retain, false, true),
-            problem.params));
+        products.push_back(
+            flatGradient(torch::autograd::grad({inner}, problem.params, {}, retain, false, true),
+                         problem.params));
       } else {
         products.push_back(at::zeros_like(vs[t]));  // loss linear in theta: zero Hessian
       }
@@ -127,20 +174,20 @@ std::vector<at::Tensor> hessianVectorProducts(const RegressionProblem& problem,
 }
 
 at::Tensor hessianVectorProduct(const RegressionProblem& problem, const at::Tensor& idx,
-                                const at::Tensor& v, HessianKind kind) {
-  return hessianVectorProducts(problem, idx, {v}, kind).front();
+                                const at::Tensor& v, const HessianProduct& product) {
+  return hessianVectorProducts(problem, idx, {v}, product).front();
 }
 
 PowerIterationResult powerIteration(const RegressionProblem& problem, const at::Tensor& idx,
-                                    HessianKind kind, int64_t max_iterations, uint64_t seed,
-                                    double shift, double tolerance) {
+                                    const HessianProduct& product, int64_t max_iterations,
+                                    uint64_t seed, double shift, double tolerance) {
   if (max_iterations <= 0)
     throw std::invalid_argument("power_iteration: max_iterations must be > 0");
   PowerIterationResult result;
   auto v = randomUnitVector(parameterCount(problem), seed, problem.params[0].options());
   double previous = 0.0;
   for (int64_t it = 1; it <= max_iterations; ++it) {
-    auto w = hessianVectorProduct(problem, idx, v, kind) - shift * v;
+    auto w = hessianVectorProduct(problem, idx, v, product) - shift * v;
     const double rayleigh = at::dot(v, w).item<double>();
     const double norm = w.norm().item<double>();
     if (!std::isfinite(rayleigh) || !std::isfinite(norm)) {
@@ -165,7 +212,8 @@ PowerIterationResult powerIteration(const RegressionProblem& problem, const at::
 }
 
 SpectrumEstimate estimateSpectrum(const RegressionProblem& problem, const at::Tensor& idx,
-                                  HessianKind kind, int64_t max_iterations, uint64_t seed) {
+                                  const HessianProduct& product, int64_t max_iterations,
+                                  uint64_t seed) {
   if (max_iterations <= 0)
     throw std::invalid_argument("estimate_spectrum: max_iterations must be > 0");
   const auto float_options = problem.params[0].options();
@@ -175,7 +223,7 @@ SpectrumEstimate estimateSpectrum(const RegressionProblem& problem, const at::Te
   std::vector<double> alpha, beta;
   auto q = randomUnitVector(parameterCount(problem), seed, float_options).to(at::kDouble);
   for (int64_t j = 0; j < steps; ++j) {
-    auto w = hessianVectorProduct(problem, idx, q.to(float_options), kind).to(at::kDouble);
+    auto w = hessianVectorProduct(problem, idx, q.to(float_options), product).to(at::kDouble);
     const double a = at::dot(w, q).item<double>();
     if (!std::isfinite(a) || !at::isfinite(w).all().item<bool>()) {
       throw NonFiniteError(

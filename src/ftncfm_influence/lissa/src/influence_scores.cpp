@@ -5,44 +5,10 @@
 #include <string>
 
 #include "ftncfm_influence/hessian_vector.h"
+#include "parameter_shift.h"
 #include "torch_lite.h"
 
 namespace ftncfm::influence {
-
-namespace {
-
-// problem.params moved to theta + t u for the central difference, put back bit for bit on exit.
-class ParameterShift {
- public:
-  ParameterShift(const RegressionProblem& problem, const at::Tensor& u, double step)
-      : params_(problem.params), theta_(flatten(problem.params).detach().clone()),
-        u_(u.detach().to(theta_.scalar_type())), step_(step) {}
-  ~ParameterShift() { load(theta_); }
-  ParameterShift(const ParameterShift&) = delete;
-  ParameterShift& operator=(const ParameterShift&) = delete;
-  void moveTo(double sign) { load(theta_ + (sign * step_) * u_); }
-
- private:
-  void load(const at::Tensor& flat) {
-    at::NoGradGuard no_grad;
-    const auto parts = unflatten(flat, params_);
-    for (size_t i = 0; i < parts.size(); ++i) params_[i].copy_(parts[i]);
-  }
-  std::vector<at::Tensor> params_;
-  at::Tensor theta_, u_;
-  double step_;
-};
-
-// h with h ||u|| = relative_step x ||theta||: the step moves the parameters by a fixed fraction of
-// their scale whatever the length of u (||theta|| = 0: a unit scale).
-double centralDifferenceStep(const RegressionProblem& problem, const at::Tensor& u,
-                             double relative_step) {
-  const double theta_norm = flatten(problem.params).detach().to(at::kDouble).norm().item<double>();
-  const double u_norm = u.detach().to(at::kDouble).norm().item<double>();
-  return relative_step * (theta_norm > 0.0 ? theta_norm : 1.0) / u_norm;
-}
-
-}  // namespace
 
 std::vector<double> directionalDerivatives(const RegressionProblem& problem,
                                            const at::Tensor& direction,
@@ -62,10 +28,9 @@ std::vector<double> directionalDerivatives(const RegressionProblem& problem,
   if (difference && at::count_nonzero(direction).item<int64_t>() == 0) {
     return std::vector<double>(indices.size(), 0.0);  // no step along a zero direction
   }
-  const double step = difference ? centralDifferenceStep(problem, direction, options.relative_step)
-                                 : 0.0;
+  const double step = difference ? differenceStep(problem, direction, options.relative_step) : 0.0;
   std::unique_ptr<ParameterShift> shift;
-  if (difference) shift = std::make_unique<ParameterShift>(problem, direction, step);
+  if (difference) shift = std::make_unique<ParameterShift>(problem, direction);
   for (int64_t begin = 0; begin < n; begin += options.chunk_size) {
     const int64_t end = std::min(n, begin + options.chunk_size);
     auto idx = indexTensor(std::vector<int64_t>(indices.begin() + begin, indices.begin() + end));
@@ -80,9 +45,9 @@ std::vector<double> directionalDerivatives(const RegressionProblem& problem,
       jv = forward.jv;
     } else {
       at::NoGradGuard no_grad;
-      shift->moveTo(+1.0);
+      shift->moveTo(+step);
       const auto plus = problem.predict(idx).to(at::kDouble);
-      shift->moveTo(-1.0);
+      shift->moveTo(-step);
       const auto minus = problem.predict(idx).to(at::kDouble);
       // The midpoint stands in for f(theta): the same O(h^2) as the difference, one pass fewer.
       outputs = (plus + minus) * 0.5;

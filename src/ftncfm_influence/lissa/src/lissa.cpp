@@ -29,6 +29,8 @@ void checkParams(const LissaParams& p) {
   if (!(p.indefinite_margin >= 1.0)) fail("indefinite_margin must be >= 1");
   if (!(p.divergence_factor > 1.0)) fail("divergence_factor must be > 1");
   if (p.divergence_patience <= 0) fail("divergence_patience must be > 0");
+  if (!(p.jvp_relative_step > 0.0 && p.jvp_relative_step < 1.0))
+    fail("jvp_relative_step must be in (0, 1)");
 }
 
 // k distinct elements of pool (all of it, in order, when k >= its size): a partial Fisher-Yates
@@ -80,14 +82,14 @@ LissaResult resolveLissaScale(const RegressionProblem& problem,
     std::mt19937_64 rng(params.seed ^ kPowerSeedOffset);
     auto probe = indexTensor(draw_minibatch(pool, params.power_batch_size, rng));
     const uint64_t seed = params.seed ^ kPowerSeedOffset;
+    const HessianProduct product = hessianProductOf(params);
     if (exact) {
-      auto spectrum =
-          estimateSpectrum(problem, probe, params.hessian, params.power_iterations, seed);
+      auto spectrum = estimateSpectrum(problem, probe, product, params.power_iterations, seed);
       r.lambda_max = spectrum.lambda_max;
       r.lambda_min = spectrum.lambda_min;
     } else {
       r.lambda_max =
-          powerIteration(problem, probe, params.hessian, params.power_iterations, seed).eigenvalue;
+          powerIteration(problem, probe, product, params.power_iterations, seed).eigenvalue;
     }
   }
   if (need_max) {
@@ -149,6 +151,7 @@ std::vector<LissaResult> lissaInverseHvps(const RegressionProblem& problem,
   std::vector<at::Tensor> vd, sums(vs.size());
   for (const auto& v : vs) vd.push_back(v.detach());
   const double keep = 1.0 - resolved.damping;
+  const HessianProduct product = hessianProductOf(params);
   for (int64_t rep = 0; rep < params.repeats; ++rep) {
     std::vector<at::Tensor> h;
     for (const auto& v : vd) h.push_back(v.clone());
@@ -158,7 +161,7 @@ std::vector<LissaResult> lissaInverseHvps(const RegressionProblem& problem,
     for (int64_t j = 1; j <= params.depth; ++j) {
       // One minibatch for every vector: one forward graph serves all their products.
       auto batch = indexTensor(draw_minibatch(pool, params.minibatch_size, rng));
-      const auto products = hessianVectorProducts(problem, batch, h, params.hessian);
+      const auto products = hessianVectorProducts(problem, batch, h, product);
       for (size_t t = 0; t < vs.size(); ++t) {
         LissaResult& r = results[t];
         // Every product is detached: no graph survives a step.
@@ -186,8 +189,8 @@ std::vector<LissaResult> lissaInverseHvps(const RegressionProblem& problem,
           msg << "lissa diverged at step " << j << " of repeat " << rep
               << (vs.size() == 1 ? "" : " for " + name(t))
               << ": residual ||h_j - h_j-1|| = " << residual << " exceeded "
-              << params.divergence_factor << " x its running minimum " << running_min[t]
-              << " for " << params.divergence_patience << " consecutive steps (" << describe(r)
+              << params.divergence_factor << " x its running minimum " << running_min[t] << " for "
+              << params.divergence_patience << " consecutive steps (" << describe(r)
               << "). Increase the scale s (it must exceed lambda_max of the "
               << "minibatch Hessian) or the damping d (d*s must exceed |lambda_min| for an "
               << "indefinite Hessian)";

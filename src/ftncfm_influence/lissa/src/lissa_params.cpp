@@ -15,4 +15,27 @@ HessianKind hessianKindFromName(const std::string& name) {
                               "'");
 }
 
+const char* gaussNewtonJvpName(GaussNewtonJvp jvp) {
+  switch (jvp) {
+    case GaussNewtonJvp::kForwardDifference:
+      return "forward_difference";
+    case GaussNewtonJvp::kCentralDifference:
+      return "central_difference";
+    case GaussNewtonJvp::kForwardMode:
+      break;
+  }
+  return "forward_mode";
+}
+
+GaussNewtonJvp gaussNewtonJvpFromName(const std::string& name) {
+  for (auto jvp : {GaussNewtonJvp::kForwardMode, GaussNewtonJvp::kForwardDifference,
+                   GaussNewtonJvp::kCentralDifference}) {
+    if (name == gaussNewtonJvpName(jvp)) return jvp;
+  }
+  throw std::invalid_argument(
+      "lissa gauss_newton_jvp must be 'forward_mode', "
+      "'forward_difference' or 'central_difference', not '" +
+      name + "'");
+}
+
 }  // namespace ftncfm::influence

@@ -247,8 +247,8 @@ TEST(Lissa, AllTasksAtOnceEqualTaskByTaskBitwise) {
   std::vector<at::Tensor> vs;
   for (size_t begin = 0; begin < 24; begin += 8) {
     vs.push_back(fi::meanLossGradient(
-        s.problem, std::vector<int64_t>(s.validation.begin() + begin,
-                                        s.validation.begin() + begin + 8)));
+        s.problem,
+        std::vector<int64_t>(s.validation.begin() + begin, s.validation.begin() + begin + 8)));
   }
   fi::LissaParams p;
   p.depth = 30;
@@ -267,4 +267,68 @@ TEST(Lissa, AllTasksAtOnceEqualTaskByTaskBitwise) {
   EXPECT_THROW(fi::lissaInverseHvps(s.problem, {}, s.train, p), std::invalid_argument);
   EXPECT_THROW(fi::lissaInverseHvps(s.problem, {vs[0], vs[1].narrow(0, 0, 3)}, s.train, p),
                std::invalid_argument);
+}
+
+// GaussNewtonJvp: J v by differences of plain forward passes instead of forward mode. The
+// parameters come back bit for bit, a zero vector gives a zero product, products on one
+// minibatch are bitwise the one-at-a-time ones, and the error shrinks as the method's order says.
+TEST(HessianVector, DifferenceJvpsApproximateForwardMode) {
+  const auto s = conv_net();
+  const auto idx = fi::indexTensor({0, 5, 7, 11, 13, 2, 8, 21});
+  std::vector<at::Tensor> vs;
+  for (int t = 0; t < 3; ++t) vs.push_back(at::randn({fi::parameterCount(s.problem)}));
+  vs.push_back(at::zeros({fi::parameterCount(s.problem)}));
+  const auto theta = fi::flatParameters(s.problem);
+  const auto reference =
+      fi::hessianVectorProducts(s.problem, idx, vs, fi::HessianKind::kGaussNewton);
+  for (auto jvp :
+       {fi::GaussNewtonJvp::kForwardDifference, fi::GaussNewtonJvp::kCentralDifference}) {
+    fi::HessianProduct product;
+    product.jvp = jvp;
+    product.jvp_relative_step = 1e-3;  // this small smooth net's step (the default suits the guide)
+    const double tolerance = jvp == fi::GaussNewtonJvp::kCentralDifference ? 1e-3 : 2e-2;
+    const auto products = fi::hessianVectorProducts(s.problem, idx, vs, product);
+    EXPECT_TRUE(at::equal(fi::flatParameters(s.problem), theta)) << fi::gaussNewtonJvpName(jvp);
+    ASSERT_EQ(products.size(), vs.size());
+    for (size_t t = 0; t + 1 < vs.size(); ++t) {
+      EXPECT_LT(relativeError(products[t], reference[t]), tolerance)
+          << fi::gaussNewtonJvpName(jvp) << " vector " << t;
+      EXPECT_TRUE(at::equal(products[t], fi::hessianVectorProduct(s.problem, idx, vs[t], product)))
+          << fi::gaussNewtonJvpName(jvp) << " vector " << t << ": batched differs from alone";
+    }
+    EXPECT_EQ(at::count_nonzero(products.back()).item<int64_t>(), 0);
+    // Smaller steps, smaller truncation error (down to float rounding, far below these steps).
+    product.jvp_relative_step = 1e-2;
+    const double coarse =
+        relativeError(fi::hessianVectorProduct(s.problem, idx, vs[0], product), reference[0]);
+    product.jvp_relative_step = 1e-3;
+    const double fine =
+        relativeError(fi::hessianVectorProduct(s.problem, idx, vs[0], product), reference[0]);
+    EXPECT_LT(fine, coarse) << fi::gaussNewtonJvpName(jvp);
+  }
+  EXPECT_EQ(fi::gaussNewtonJvpFromName("forward_difference"),
+            fi::GaussNewtonJvp::kForwardDifference);
+  EXPECT_THROW(fi::gaussNewtonJvpFromName("backward"), std::invalid_argument);
+}
+
+TEST(Lissa, DifferenceJvpsGiveTheForwardModeSolution) {
+  const auto s = conv_net();
+  const auto v = fi::meanLossGradient(s.problem, s.validation);
+  fi::LissaParams params;
+  params.depth = 30;
+  params.minibatch_size = 16;
+  params.seed = 7;
+  params.jvp_relative_step = 1e-3;  // this small smooth net's step (the default suits the guide)
+  const auto reference = fi::lissaInverseHvp(s.problem, v, s.train, params);
+  for (auto jvp :
+       {fi::GaussNewtonJvp::kForwardDifference, fi::GaussNewtonJvp::kCentralDifference}) {
+    params.gauss_newton_jvp = jvp;
+    const auto result = fi::lissaInverseHvp(s.problem, v, s.train, params);
+    EXPECT_NEAR(result.scale, reference.scale, 1e-2 * reference.scale)
+        << fi::gaussNewtonJvpName(jvp);
+    EXPECT_LT(relativeError(result.solution, reference.solution), 1e-2)
+        << fi::gaussNewtonJvpName(jvp);
+  }
+  params.jvp_relative_step = 0.0;
+  EXPECT_THROW(fi::lissaInverseHvp(s.problem, v, s.train, params), std::invalid_argument);
 }

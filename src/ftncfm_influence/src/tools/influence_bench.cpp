@@ -22,16 +22,19 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_core/malloc_tuning.h"
 #include "ftncfm_core/subprocess.h"
 #include "ftncfm_influence/base_influence.h"
 #include "ftncfm_influence/elite_selection.h"
+#include "ftncfm_influence/hessian_vector.h"
 #include "ftncfm_influence/influence_scores.h"
 #include "ftncfm_influence/policy_problem.h"
 #include "ftncfm_influence/rank_statistics.h"
@@ -80,6 +83,57 @@ double eliteOverlap(const std::vector<double>& a, const std::vector<double>& b,
   return static_cast<double>(shared) / static_cast<double>(ea.size());
 }
 
+// How far a difference JVP's Gauss-Newton product is from forward mode's, by the step, on a
+// seeded probe batch of the power iteration's size: along a random direction and along the top
+// eigenvector (20 forward-mode power steps), where the scale estimate looks. Relative error of
+// H v and the Rayleigh quotient v^T H v there.
+json jvpStepScan(const fi::RegressionProblem& problem, const std::vector<int64_t>& train,
+                 uint64_t seed) {
+  fi::LissaParams defaults;
+  std::vector<int64_t> probe = train;
+  std::mt19937_64 rng(seed);
+  std::shuffle(probe.begin(), probe.end(), rng);
+  probe.resize(std::min(probe.size(), static_cast<size_t>(defaults.power_batch_size)));
+  const auto idx = fi::indexTensor(probe);
+  const int64_t n = fi::parameterCount(problem);
+  at::manual_seed(seed);
+  auto random = at::randn({n}, problem.params.front().options());
+  random = random / random.norm();
+  auto top = random.clone();
+  for (int it = 0; it < 20; ++it) {
+    const auto w = fi::hessianVectorProduct(problem, idx, top, fi::HessianKind::kGaussNewton);
+    top = w / w.norm();
+  }
+  json scan = json::array();
+  for (const auto& [direction_name, v] : {std::pair<std::string, at::Tensor>{"random", random},
+                                          std::pair<std::string, at::Tensor>{"top", top}}) {
+    const auto reference =
+        fi::hessianVectorProduct(problem, idx, v, fi::HessianKind::kGaussNewton).to(at::kDouble);
+    const double reference_rayleigh = at::dot(reference, v.to(at::kDouble)).item<double>();
+    for (auto jvp :
+         {fi::GaussNewtonJvp::kForwardDifference, fi::GaussNewtonJvp::kCentralDifference}) {
+      for (double step : {3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6}) {
+        fi::HessianProduct product;
+        product.jvp = jvp;
+        product.jvp_relative_step = step;
+        const auto hv = fi::hessianVectorProduct(problem, idx, v, product).to(at::kDouble);
+        const double error = ((hv - reference).norm() / reference.norm()).item<double>();
+        const double rayleigh = at::dot(hv, v.to(at::kDouble)).item<double>();
+        scan.push_back({{"direction", direction_name},
+                        {"jvp", fi::gaussNewtonJvpName(jvp)},
+                        {"relative_step", step},
+                        {"relative_error", error},
+                        {"rayleigh", rayleigh},
+                        {"rayleigh_forward_mode", reference_rayleigh}});
+        std::cout << "jvp step scan: " << direction_name << " " << fi::gaussNewtonJvpName(jvp)
+                  << " step " << step << ": relative error " << error << ", v'Hv " << rayleigh
+                  << " (forward mode " << reference_rayleigh << ")" << std::endl;
+      }
+    }
+  }
+  return scan;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,6 +149,8 @@ int main(int argc, char** argv) {
   int repeats = 5;
   uint64_t seed = 0;
   bool python_side = true;
+  bool s_val_only = false;
+  bool out_given = false;
   const char* usage =
       "usage: influence_bench [--threads 1] [--dataset data/demo.ftds] [--guide CKPT |\n"
       "  --full-data docs/results/full_data.json | --standard-steps N] [--guide-threads 2]\n"
@@ -102,6 +158,8 @@ int main(int argc, char** argv) {
       "  [--python src/ftncfm_influence/src/tools] [--out docs/results/influence_bench.json]\n"
       "  [--methods-only] (only the scoring methods and the batched s_val: no encoded-input,\n"
       "  Python or task-by-task runs, which take hours and gigabytes on the benchmark set)\n"
+      "  [--s-val-only] (with --methods-only's reductions, no scoring methods either: the epoch\n"
+      "  and the all-task s_val by each Gauss-Newton JVP; needs --out, a partial file)\n"
       "Times Stage 1 (s_val, scoring) on the guide model against the Python port, same threads.\n";
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -112,8 +170,9 @@ int main(int argc, char** argv) {
   }
   for (int i = 1; i < argc; i += 2) {
     const std::string arg = argv[i];
-    if (arg == "--methods-only") {
+    if (arg == "--methods-only" || arg == "--s-val-only") {
       python_side = false;
+      s_val_only = s_val_only || arg == "--s-val-only";
       --i;  // a flag: no value follows
       continue;
     }
@@ -123,7 +182,7 @@ int main(int argc, char** argv) {
     }
     const std::string value = argv[i + 1];
     if (arg == "--out")
-      out = value;
+      out = value, out_given = true;
     else if (arg == "--dataset")
       dataset = value;
     else if (arg == "--guide")
@@ -148,6 +207,10 @@ int main(int argc, char** argv) {
       std::cerr << "influence_bench: unknown argument " << arg << "\n" << usage;
       return 2;
     }
+  }
+  if (s_val_only && !out_given) {
+    std::cerr << "influence_bench: --s-val-only writes a partial file: name it with --out\n";
+    return 2;
   }
   try {
     const std::string load_at_start = loadAverage();
@@ -233,34 +296,34 @@ int main(int argc, char** argv) {
     double export_seconds = 0.0;
     json python;
     if (python_side) {
-    auto start = std::chrono::steady_clock::now();
-    ftncfm::models::exportPolicyForPython(model, data, train_rows, work_dir);
-    export_seconds = secondsSince(start);
-    {
-      const auto flat = s_val.detach().to(at::kFloat).contiguous();
-      ftncfm::models::writeRawFloats(
-          work_dir + "/s_val.f32",
-          std::vector<float>(flat.data_ptr<float>(), flat.data_ptr<float>() + flat.numel()));
-      ftncfm::models::writeRawDoubles(work_dir + "/cpp_scores.f64", scores);
-      std::ofstream meta(work_dir + "/bench.json");
-      meta << "{\"threads\": " << threads << ", \"repeats\": " << repeats
-           << ", \"chunk_size\": " << scoring.chunk_size << "}\n";
-    }
-    const std::string script = python_dir + "/influence_bench.py";
-    const ftncfm::ProcessResult run =
-        ftncfm::runProcess({"/usr/bin/python3", script, work_dir}, {}, /*capture_output=*/true);
-    const std::string& python_output = run.output;
-    if (run.exit_code != 0) {
-      throw std::runtime_error("influence_bench: " + script + " failed:\n" + python_output);
-    }
-    std::cout << python_output;
-    try {
-      python = json::parse(
-          python_output.substr(python_output.find_last_of('\n', python_output.size() - 2) + 1));
-    } catch (const json::exception&) {
-      throw std::runtime_error("influence_bench: unexpected Python output:\n" + python_output);
-    }
-    timeCpp();
+      auto start = std::chrono::steady_clock::now();
+      ftncfm::models::exportPolicyForPython(model, data, train_rows, work_dir);
+      export_seconds = secondsSince(start);
+      {
+        const auto flat = s_val.detach().to(at::kFloat).contiguous();
+        ftncfm::models::writeRawFloats(
+            work_dir + "/s_val.f32",
+            std::vector<float>(flat.data_ptr<float>(), flat.data_ptr<float>() + flat.numel()));
+        ftncfm::models::writeRawDoubles(work_dir + "/cpp_scores.f64", scores);
+        std::ofstream meta(work_dir + "/bench.json");
+        meta << "{\"threads\": " << threads << ", \"repeats\": " << repeats
+             << ", \"chunk_size\": " << scoring.chunk_size << "}\n";
+      }
+      const std::string script = python_dir + "/influence_bench.py";
+      const ftncfm::ProcessResult run =
+          ftncfm::runProcess({"/usr/bin/python3", script, work_dir}, {}, /*capture_output=*/true);
+      const std::string& python_output = run.output;
+      if (run.exit_code != 0) {
+        throw std::runtime_error("influence_bench: " + script + " failed:\n" + python_output);
+      }
+      std::cout << python_output;
+      try {
+        python = json::parse(
+            python_output.substr(python_output.find_last_of('\n', python_output.size() - 2) + 1));
+      } catch (const json::exception&) {
+        throw std::runtime_error("influence_bench: unexpected Python output:\n" + python_output);
+      }
+      timeCpp();
     }
     const double python_rate = python_side ? python.at("samples_per_second").get<double>() : 0.0;
     double pipeline_rate = python_side ? static_cast<double>(n) / fastest(pipeline_times) : 0.0;
@@ -295,8 +358,11 @@ int main(int argc, char** argv) {
     std::vector<double> exact_scores;
     std::string fastest_method;
     double fastest_method_seconds = 0.0;
-    for (auto method : {fi::ScoringMethod::kExact, fi::ScoringMethod::kForward,
-                        fi::ScoringMethod::kCentralDifference}) {
+    std::vector<fi::ScoringMethod> scoring_methods = {fi::ScoringMethod::kExact,
+                                                      fi::ScoringMethod::kForward,
+                                                      fi::ScoringMethod::kCentralDifference};
+    if (s_val_only) scoring_methods.clear();
+    for (auto method : scoring_methods) {
       fi::ScoringOptions options = scoring;
       options.method = method;
       std::vector<double> times, method_scores;
@@ -310,12 +376,12 @@ int main(int argc, char** argv) {
         if (!python_side) pipeline_rate = cpp_rate = static_cast<double>(n) / fastest(times);
       }
       const double seconds = median(times);
-      json entry = {{"seconds_median", seconds},
-                    {"epochs", seconds / epoch_seconds},
-                    {"pearson_vs_exact", fi::pearsonCorrelation(exact_scores, method_scores)},
-                    {"elite_overlap_vs_exact",
-                     eliteOverlap(exact_scores, method_scores, task_of_sample)},
-                    {"runs", times}};
+      json entry = {
+          {"seconds_median", seconds},
+          {"epochs", seconds / epoch_seconds},
+          {"pearson_vs_exact", fi::pearsonCorrelation(exact_scores, method_scores)},
+          {"elite_overlap_vs_exact", eliteOverlap(exact_scores, method_scores, task_of_sample)},
+          {"runs", times}};
       if (method == fi::ScoringMethod::kCentralDifference) {
         entry["relative_step"] = options.relative_step;
       }
@@ -340,15 +406,61 @@ int main(int argc, char** argv) {
       task_names.push_back(name);
       g_vals.push_back(fi::meanLossGradient(problem, task_validation));
     }
+    const json jvp_step_scan = jvpStepScan(problem, train, seed);
+    // Every task's s_val with R = 4 by each Gauss-Newton JVP, the same seed (so the same scale
+    // probe and minibatches): what differs between them is only how J v is taken, measured as the
+    // cosine of each task's solution against forward mode's. forward_mode runs first and is the
+    // s_val_all_tasks of earlier files.
     fi::LissaParams all_tasks = lissa;
     all_tasks.repeats = 4;
     std::vector<double> batched_times;
     double shared_scale = 0.0;
-    for (int r = 0; r < std::max(1, repeats / 2); ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto solved = fi::lissaInverseHvps(problem, g_vals, train, all_tasks);
-      batched_times.push_back(secondsSince(t0));
-      shared_scale = solved.front().scale;
+    json jvps = json::object();
+    std::vector<at::Tensor> reference_solutions;
+    std::string s_val_jvp;
+    double s_val_jvp_seconds = 0.0;
+    for (auto jvp : {fi::GaussNewtonJvp::kForwardMode, fi::GaussNewtonJvp::kForwardDifference,
+                     fi::GaussNewtonJvp::kCentralDifference}) {
+      fi::LissaParams params = all_tasks;
+      params.gauss_newton_jvp = jvp;
+      std::vector<double> times;
+      std::vector<fi::LissaResult> solved;
+      for (int r = 0; r < std::max(1, repeats / 2); ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        solved = fi::lissaInverseHvps(problem, g_vals, train, params);
+        times.push_back(secondsSince(t0));
+      }
+      if (jvp == fi::GaussNewtonJvp::kForwardMode) {
+        batched_times = times;
+        shared_scale = solved.front().scale;
+        for (const auto& one : solved) reference_solutions.push_back(one.solution);
+      }
+      std::vector<double> cosines;
+      for (size_t t = 0; t < solved.size(); ++t) {
+        const auto a = solved[t].solution.to(at::kDouble);
+        const auto b = reference_solutions[t].to(at::kDouble);
+        cosines.push_back((at::dot(a, b) / (a.norm() * b.norm())).item<double>());
+      }
+      const double seconds = median(times);
+      const double min_cosine = *std::min_element(cosines.begin(), cosines.end());
+      json entry = {{"seconds_median", seconds},
+                    {"epochs", seconds / epoch_seconds},
+                    {"runs", times},
+                    {"scale", solved.front().scale},
+                    {"cosine_vs_forward_mode", cosines},
+                    {"min_cosine_vs_forward_mode", min_cosine}};
+      if (jvp != fi::GaussNewtonJvp::kForwardMode) {
+        entry["jvp_relative_step"] = params.jvp_relative_step;
+      }
+      jvps[fi::gaussNewtonJvpName(jvp)] = entry;
+      std::cout << "s_val, " << g_vals.size() << " tasks, R = 4, J v by "
+                << fi::gaussNewtonJvpName(jvp) << ": " << seconds << " s ("
+                << seconds / epoch_seconds << " epochs), min cosine to forward mode " << min_cosine
+                << std::endl;
+      if (min_cosine >= 0.999 && (s_val_jvp.empty() || seconds < s_val_jvp_seconds)) {
+        s_val_jvp = fi::gaussNewtonJvpName(jvp);
+        s_val_jvp_seconds = seconds;
+      }
     }
     double task_by_task_seconds = 0.0;
     if (python_side) {
@@ -366,37 +478,42 @@ int main(int argc, char** argv) {
               << task_by_task_seconds << " s" << std::endl;
 
     std::ostringstream notes;
-    notes << "Default guide model: PolicyNet with ModelConfig defaults, " << guide_note.str()
-          << "; data " << dataset << " (" << data.samples.size() << " samples). s_val: task "
-          << task << " (" << validation.size() << " validation samples), Hessian over all " << n
-          << " training samples, LiSSA defaults (J=50, d=0.01, minibatch 32, R=1, auto scale incl. "
-             "power iteration and g_val), fastest of "
-          << repeats << ". Scoring: all " << n << " training samples against that s_val, chunks of "
-          << scoring.chunk_size
-          << ". cpp_samples_per_second and the ratio: inputs encoded once, as the Python side gets "
-             "them (same network, same numbers); cpp_pipeline_samples_per_second: through "
-             "makePolicyProblem, which encodes each chunk from the data set (the influence "
-             "nodes' path). Fastest of "
-          << 2 * repeats << " C++ runs (" << repeats << " before and " << repeats
-          << " after the Python child) and of " << repeats
-          << " Python runs. Python: the same batched double-backward algorithm, Debian "
-             "python3-torch, PolicyNet's forward ported in ftncfm_models/src/tools/policy_net.py "
-             "with the same "
-             "weights and inputs, run as a child process. epoch: one AdamW pass over the training "
-             "samples, batch 256, no validation. Same environment both sides (threads, "
-             "OMP_WAIT_POLICY, malloc tunables: see environment). scoring_methods: all "
-          << n << " training samples against that s_val by each ScoringMethod through "
-             "makePolicyProblem, median of "
-          << repeats
-          << " runs, agreement with the exact (double-backward) scores: Pearson and the overlap "
-             "of the per-task top-5 % elites; scoring_method / scoring_epochs: the fastest method "
-             "that passes Pearson >= 0.9999 and overlap >= 0.99. s_val_epochs: every task's s_val "
-             "(R = 4, the other LiSSA settings the defaults, incl. g_val outside the timing and the "
-             "one shared scale estimate inside) by one batched solve, median of "
-          << std::max(1, repeats / 2)
-          << " runs; task_by_task_seconds: the same tasks one at a time (seed + t), once. Epochs "
-             "are of this data set: on a small set the s_val figure in epochs is large, since "
-             "s_val's cost does not grow with N.";
+    notes
+        << "Default guide model: PolicyNet with ModelConfig defaults, " << guide_note.str()
+        << "; data " << dataset << " (" << data.samples.size() << " samples). s_val: task " << task
+        << " (" << validation.size() << " validation samples), Hessian over all " << n
+        << " training samples, LiSSA defaults (J=50, d=0.01, minibatch 32, R=1, auto scale incl. "
+           "power iteration and g_val), fastest of "
+        << repeats << ". Scoring: all " << n << " training samples against that s_val, chunks of "
+        << scoring.chunk_size
+        << ". cpp_samples_per_second and the ratio: inputs encoded once, as the Python side gets "
+           "them (same network, same numbers); cpp_pipeline_samples_per_second: through "
+           "makePolicyProblem, which encodes each chunk from the data set (the influence "
+           "nodes' path). Fastest of "
+        << 2 * repeats << " C++ runs (" << repeats << " before and " << repeats
+        << " after the Python child) and of " << repeats
+        << " Python runs. Python: the same batched double-backward algorithm, Debian "
+           "python3-torch, PolicyNet's forward ported in ftncfm_models/src/tools/policy_net.py "
+           "with the same "
+           "weights and inputs, run as a child process. epoch: one AdamW pass over the training "
+           "samples, batch 256, no validation. Same environment both sides (threads, "
+           "OMP_WAIT_POLICY, malloc tunables: see environment). scoring_methods: all "
+        << n
+        << " training samples against that s_val by each ScoringMethod through "
+           "makePolicyProblem, median of "
+        << repeats
+        << " runs, agreement with the exact (double-backward) scores: Pearson and the overlap "
+           "of the per-task top-5 % elites; scoring_method / scoring_epochs: the fastest method "
+           "that passes Pearson >= 0.9999 and overlap >= 0.99. s_val_epochs: every task's s_val "
+           "(R = 4, the other LiSSA settings the defaults, incl. g_val outside the timing and the "
+           "one shared scale estimate inside) by one batched solve, median of "
+        << std::max(1, repeats / 2)
+        << " runs, with the fastest Gauss-Newton JVP (s_val_jvps) whose every task's solution "
+           "has cosine >= 0.999 to forward mode's (same seed, same minibatches); "
+           "s_val_all_tasks is forward mode's; task_by_task_seconds: the same tasks one at a time "
+           "(seed + t), once. Epochs "
+           "are of this data set: on a small set the s_val figure in epochs is large, since "
+           "s_val's cost does not grow with N.";
     json j;
     j["s_val_seconds"] = fastest(s_val_times);
     j["s_val_scale"] = s_val_scale;
@@ -407,20 +524,25 @@ int main(int argc, char** argv) {
     }
     j["epoch_seconds"] = epoch_seconds;
     j["cpp_pipeline_samples_per_second"] = pipeline_rate;
-    j["scoring_method"] = fastest_method;
-    j["scoring_epochs"] = fastest_method_seconds / epoch_seconds;
+    j["scoring_method"] = s_val_only ? json() : json(fastest_method);
+    j["scoring_epochs"] = s_val_only ? json() : json(fastest_method_seconds / epoch_seconds);
     j["scoring_methods"] = methods;
-    j["s_val_method"] = "batched: lissaInverseHvps, all tasks on shared minibatches, one scale";
-    j["s_val_epochs"] = s_val_all_seconds / epoch_seconds;
-    j["s_val_all_tasks"] = {{"tasks", task_names},
-                            {"repeats", all_tasks.repeats},
-                            {"depth", all_tasks.depth},
-                            {"minibatch_size", all_tasks.minibatch_size},
-                            {"scale", shared_scale},
-                            {"batched_seconds_median", s_val_all_seconds},
-                            {"batched_runs", batched_times},
-                            {"task_by_task_seconds",
-                             python_side ? json(task_by_task_seconds) : json()}};
+    j["s_val_method"] =
+        "batched: lissaInverseHvps, all tasks on shared minibatches, one scale; J v by " +
+        s_val_jvp;
+    j["s_val_jvp"] = s_val_jvp;
+    j["s_val_epochs"] = s_val_jvp_seconds / epoch_seconds;
+    j["s_val_jvps"] = jvps;
+    j["jvp_step_scan"] = jvp_step_scan;
+    j["s_val_all_tasks"] = {
+        {"tasks", task_names},
+        {"repeats", all_tasks.repeats},
+        {"depth", all_tasks.depth},
+        {"minibatch_size", all_tasks.minibatch_size},
+        {"scale", shared_scale},
+        {"batched_seconds_median", s_val_all_seconds},
+        {"batched_runs", batched_times},
+        {"task_by_task_seconds", python_side ? json(task_by_task_seconds) : json()}};
     if (python_side) {
       j["python_forward_max_abs_difference"] = python.at("forward_max_abs_difference");
       j["python_max_relative_score_difference"] = python.at("max_relative_score_difference");

@@ -37,6 +37,8 @@ options as the coordinator's parameters (config/influence_coordinator.yaml), wit
 prefix dropped and '-' for '_':
   --depth N --damping X --minibatch-size N --repeats N --scale X (0 = auto)
   --scale-margin X --power-iterations N --power-batch-size N --hessian gauss_newton|exact
+  --gauss-newton-jvp forward_mode|forward_difference|central_difference   J v of the
+                         Gauss-Newton products (default forward_mode) --jvp-relative-step X (1e-5)
   --seed N --chunk-size N --chunks-per-shard N --elite-fraction X --tasks a,b,c
   --batch-tasks true|false    all tasks' s_val in one solve on shared minibatches (default true)
   --scoring-method exact|forward|central_difference   how Score_base is computed (default forward)

@@ -27,11 +27,12 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-constexpr char kUsage[] = R"(usage: influence_validation [--out docs/results/influence_validation.json]
+constexpr char kUsage[] =
+    R"(usage: influence_validation [--out docs/results/influence_validation.json]
     [--dataset data/demo.ftds] [--guide CKPT | --save-guide CKPT]
     [--full-data docs/results/full_data.json | --standard-steps N] [--task NAME]
     [--hessian-samples N] [--scored-samples N] [--threads 2] [--seed 0] [--guide-seed 42]
-    [--no-repeats4]
+    [--no-repeats4] [--gauss-newton-jvp forward_mode|forward_difference|central_difference]
     [--all-tasks] [--help (this text; nothing is done)]
 )";
 
@@ -78,6 +79,8 @@ struct Options {
   uint64_t guide_seed = ftncfm::models::GuideTrainingSettings{}.seed;  // a guide trained here
   bool repeats4 = true;
   bool all_tasks = false;  // --all-tasks: seed agreement on every task, not only the CG task
+  // How LiSSA's Gauss-Newton products take J v (the CG reference always uses forward mode).
+  fi::GaussNewtonJvp gauss_newton_jvp = fi::GaussNewtonJvp::kForwardMode;
 };
 
 Options parse(int argc, char** argv) {
@@ -116,6 +119,8 @@ Options parse(int argc, char** argv) {
       o.threads = std::stoi(v);
     else if (arg == "--seed")
       o.seed = std::stoull(v);
+    else if (arg == "--gauss-newton-jvp")
+      o.gauss_newton_jvp = fi::gaussNewtonJvpFromName(v);
     else if (arg == "--guide-seed")
       o.guide_seed = std::stoull(v);
     else
@@ -217,6 +222,7 @@ int main(int argc, char** argv) {
     auto problem = ftncfm::influence::makePolicyProblem(model, data);
     fi::ModelCheckOptions checks_options;
     checks_options.lissa.seed = o.seed;  // otherwise the defaults: J = 50, d = 0.01, B = 32, R = 1
+    checks_options.lissa.gauss_newton_jvp = o.gauss_newton_jvp;
     checks_options.second_seed = o.seed + 1;
     checks_options.cg_tolerance = 1e-4;
     if (o.repeats4) checks_options.extra_repeats = {4};
@@ -253,6 +259,7 @@ int main(int argc, char** argv) {
         {"hessian_samples_of", all_train.size()},
         {"scored_samples", checks.scored_samples},
         {"hessian", "gauss_newton"},
+        {"gauss_newton_jvp", fi::gaussNewtonJvpName(lissa.gauss_newton_jvp)},
         {"depth", lissa.depth},
         {"damping", checks.damping},
         {"minibatch", lissa.minibatch_size},

@@ -13,15 +13,27 @@
 
 namespace ftncfm::influence {
 
+// How a product is formed: which Hessian, and for Gauss-Newton how J v is taken.
+struct HessianProduct {
+  // A kind alone means J v by forward mode, the exact product (reference solvers, tests).
+  HessianProduct(HessianKind hessian = HessianKind::kGaussNewton)  // NOLINT(runtime/explicit)
+      : kind(hessian) {}
+  HessianKind kind;
+  GaussNewtonJvp jvp = GaussNewtonJvp::kForwardMode;
+  double jvp_relative_step = 1e-5;  // difference JVPs only (LissaParams::jvp_relative_step)
+};
+HessianProduct hessianProductOf(const LissaParams& params);
+
 // H v on the samples idx; v and the result are flat parameter vectors, the result is detached.
 at::Tensor hessianVectorProduct(const RegressionProblem& problem, const at::Tensor& idx,
-                                const at::Tensor& v, HessianKind kind);
+                                const at::Tensor& v, const HessianProduct& product);
 // H v for every v of vs on the same samples: one forward graph serves every product. Each result is
-// bitwise equal to hessianVectorProduct(problem, idx, v, kind) (the same kernels on the same
+// bitwise equal to hessianVectorProduct(problem, idx, v, product) (the same kernels on the same
 // shapes: hessianVectorProduct is this with one vector).
 std::vector<at::Tensor> hessianVectorProducts(const RegressionProblem& problem,
                                               const at::Tensor& idx,
-                                              const std::vector<at::Tensor>& vs, HessianKind kind);
+                                              const std::vector<at::Tensor>& vs,
+                                              const HessianProduct& product);
 
 struct OutputsAndTangent {
   at::Tensor outputs;  // F = predict(idx), detached
@@ -33,8 +45,8 @@ OutputsAndTangent forwardJacobianVectorProduct(const RegressionProblem& problem,
                                                const at::Tensor& idx, const at::Tensor& v);
 
 // J v for each sample of a batch whose outputs F = predict(idx) are still attached to the graph:
-// [B, k], by the double-backward trick (ScoringMethod::kExact) (J v = d/dw <J^T w, v>), never forming a per-sample
-// gradient.
+// [B, k], by the double-backward trick (ScoringMethod::kExact) (J v = d/dw <J^T w, v>), never
+// forming a per-sample gradient.
 at::Tensor outputJacobianVectorProduct(const RegressionProblem& problem, const at::Tensor& outputs,
                                        const at::Tensor& v);
 
@@ -47,8 +59,8 @@ struct PowerIterationResult {
 // Dominant eigenvalue of (H - shift I) on idx, from a seeded random start; stops when the Rayleigh
 // quotient changes by less than tolerance (relative) or after max_iterations.
 PowerIterationResult powerIteration(const RegressionProblem& problem, const at::Tensor& idx,
-                                    HessianKind kind, int64_t max_iterations, uint64_t seed,
-                                    double shift = 0.0, double tolerance = 1e-3);
+                                    const HessianProduct& product, int64_t max_iterations,
+                                    uint64_t seed, double shift = 0.0, double tolerance = 1e-3);
 
 struct SpectrumEstimate {
   double lambda_max = 0.0;
@@ -60,6 +72,7 @@ struct SpectrumEstimate {
 // too, but when |lambda_min| << lambdaMax (a nearly trained net) its convergence ratio is about
 // 1 - |lambda_min| / lambda_max: thousands of steps; Lanczos gets close in tens.
 SpectrumEstimate estimateSpectrum(const RegressionProblem& problem, const at::Tensor& idx,
-                                  HessianKind kind, int64_t max_iterations, uint64_t seed);
+                                  const HessianProduct& product, int64_t max_iterations,
+                                  uint64_t seed);
 
 }  // namespace ftncfm::influence

@@ -1,0 +1,44 @@
+// Parameters moved to theta + t u and put back bit for bit, for the difference quotients of
+// scoring (ScoringMethod::kCentralDifference) and of the Gauss-Newton product (GaussNewtonJvp).
+// Private to this library's sources.
+#pragma once
+
+#include <vector>
+
+#include "ftncfm_influence/regression_problem.h"
+#include "torch_lite.h"
+
+namespace ftncfm::influence {
+
+// problem.params moved to theta + t u by moveTo(t), theta restored (a copy, not t = 0) on exit.
+class ParameterShift {
+ public:
+  ParameterShift(const RegressionProblem& problem, const at::Tensor& u)
+      : params_(problem.params),
+        theta_(flatten(problem.params).detach().clone()),
+        u_(u.detach().to(theta_.scalar_type())) {}
+  ~ParameterShift() { load(theta_); }
+  ParameterShift(const ParameterShift&) = delete;
+  ParameterShift& operator=(const ParameterShift&) = delete;
+  void moveTo(double t) { load(theta_ + t * u_); }
+
+ private:
+  void load(const at::Tensor& flat) {
+    at::NoGradGuard no_grad;
+    const auto parts = unflatten(flat, params_);
+    for (size_t i = 0; i < parts.size(); ++i) params_[i].copy_(parts[i]);
+  }
+  std::vector<at::Tensor> params_;
+  at::Tensor theta_, u_;
+};
+
+// h with h ||u|| = relative_step x ||theta||: the step moves the parameters by a fixed fraction of
+// their scale whatever the length of u (||theta|| = 0: a unit scale). u must not be zero.
+inline double differenceStep(const RegressionProblem& problem, const at::Tensor& u,
+                             double relative_step) {
+  const double theta_norm = flatten(problem.params).detach().to(at::kDouble).norm().item<double>();
+  const double u_norm = u.detach().to(at::kDouble).norm().item<double>();
+  return relative_step * (theta_norm > 0.0 ? theta_norm : 1.0) / u_norm;
+}
+
+}  // namespace ftncfm::influence
