@@ -324,8 +324,7 @@ TEST(Lissa, DifferenceJvpsGiveTheForwardModeSolution) {
        {fi::GaussNewtonJvp::kForwardDifference, fi::GaussNewtonJvp::kCentralDifference}) {
     params.gauss_newton_jvp = jvp;
     const auto result = fi::lissaInverseHvp(s.problem, v, s.train, params);
-    EXPECT_NEAR(result.scale, reference.scale, 1e-2 * reference.scale)
-        << fi::gaussNewtonJvpName(jvp);
+    EXPECT_EQ(result.scale, reference.scale) << "the scale estimate is forward mode's";
     EXPECT_LT(relativeError(result.solution, reference.solution), 1e-2)
         << fi::gaussNewtonJvpName(jvp);
   }

@@ -134,6 +134,46 @@ json jvpStepScan(const fi::RegressionProblem& problem, const std::vector<int64_t
   return scan;
 }
 
+// Seconds of one LiSSA step's products (9 vectors, a minibatch of 32: every task's h on one H_j)
+// by each JVP, interleaved round by round so that the shared machine's load swings hit all alike;
+// medians of `rounds`.
+json gaussNewtonStepTimes(const fi::RegressionProblem& problem, const std::vector<int64_t>& train,
+                          uint64_t seed, int rounds) {
+  fi::LissaParams defaults;
+  std::vector<int64_t> batch = train;
+  std::mt19937_64 rng(seed + 1);
+  std::shuffle(batch.begin(), batch.end(), rng);
+  batch.resize(std::min(batch.size(), static_cast<size_t>(defaults.minibatch_size)));
+  const auto idx = fi::indexTensor(batch);
+  at::manual_seed(seed + 1);
+  std::vector<at::Tensor> vs;
+  for (int t = 0; t < 9; ++t) vs.push_back(at::randn({fi::parameterCount(problem)}));
+  const std::vector<fi::GaussNewtonJvp> jvps = {fi::GaussNewtonJvp::kForwardMode,
+                                                fi::GaussNewtonJvp::kForwardDifference,
+                                                fi::GaussNewtonJvp::kCentralDifference};
+  std::map<std::string, std::vector<double>> times;
+  for (int r = 0; r < rounds; ++r) {
+    for (auto jvp : jvps) {
+      fi::HessianProduct product;
+      product.jvp = jvp;
+      const auto t0 = std::chrono::steady_clock::now();
+      fi::hessianVectorProducts(problem, idx, vs, product);
+      times[fi::gaussNewtonJvpName(jvp)].push_back(secondsSince(t0));
+    }
+  }
+  json out = json::object();
+  const double reference = median(times.at("forward_mode"));
+  for (const auto& [name, runs] : times) {
+    out[name] = {{"seconds_median", median(runs)},
+                 {"speedup_vs_forward_mode", reference / median(runs)},
+                 {"runs", runs}};
+    std::cout << "Gauss-Newton step, 9 vectors, batch " << batch.size() << ", J v by " << name
+              << ": " << median(runs) << " s (" << reference / median(runs) << "x forward mode)"
+              << std::endl;
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -407,6 +447,7 @@ int main(int argc, char** argv) {
       g_vals.push_back(fi::meanLossGradient(problem, task_validation));
     }
     const json jvp_step_scan = jvpStepScan(problem, train, seed);
+    const json gauss_newton_step = gaussNewtonStepTimes(problem, train, seed, 3 * repeats);
     // Every task's s_val with R = 4 by each Gauss-Newton JVP, the same seed (so the same scale
     // probe and minibatches): what differs between them is only how J v is taken, measured as the
     // cosine of each task's solution against forward mode's. forward_mode runs first and is the
@@ -419,17 +460,25 @@ int main(int argc, char** argv) {
     std::vector<at::Tensor> reference_solutions;
     std::string s_val_jvp;
     double s_val_jvp_seconds = 0.0;
-    for (auto jvp : {fi::GaussNewtonJvp::kForwardMode, fi::GaussNewtonJvp::kForwardDifference,
-                     fi::GaussNewtonJvp::kCentralDifference}) {
-      fi::LissaParams params = all_tasks;
-      params.gauss_newton_jvp = jvp;
-      std::vector<double> times;
-      std::vector<fi::LissaResult> solved;
-      for (int r = 0; r < std::max(1, repeats / 2); ++r) {
+    // Round by round, every JVP once per round: the load swings of a shared machine then reach
+    // each alike (solves one after another gave ratios that the step timing above contradicted).
+    const std::vector<fi::GaussNewtonJvp> jvp_kinds = {fi::GaussNewtonJvp::kForwardMode,
+                                                       fi::GaussNewtonJvp::kForwardDifference,
+                                                       fi::GaussNewtonJvp::kCentralDifference};
+    std::map<fi::GaussNewtonJvp, std::vector<double>> jvp_times;
+    std::map<fi::GaussNewtonJvp, std::vector<fi::LissaResult>> jvp_solutions;
+    for (int r = 0; r < std::max(1, repeats / 2); ++r) {
+      for (auto jvp : jvp_kinds) {
+        fi::LissaParams params = all_tasks;
+        params.gauss_newton_jvp = jvp;
         const auto t0 = std::chrono::steady_clock::now();
-        solved = fi::lissaInverseHvps(problem, g_vals, train, params);
-        times.push_back(secondsSince(t0));
+        jvp_solutions[jvp] = fi::lissaInverseHvps(problem, g_vals, train, params);
+        jvp_times[jvp].push_back(secondsSince(t0));
       }
+    }
+    for (auto jvp : jvp_kinds) {
+      const std::vector<double>& times = jvp_times.at(jvp);
+      const std::vector<fi::LissaResult>& solved = jvp_solutions.at(jvp);
       if (jvp == fi::GaussNewtonJvp::kForwardMode) {
         batched_times = times;
         shared_scale = solved.front().scale;
@@ -450,7 +499,7 @@ int main(int argc, char** argv) {
                     {"cosine_vs_forward_mode", cosines},
                     {"min_cosine_vs_forward_mode", min_cosine}};
       if (jvp != fi::GaussNewtonJvp::kForwardMode) {
-        entry["jvp_relative_step"] = params.jvp_relative_step;
+        entry["jvp_relative_step"] = all_tasks.jvp_relative_step;
       }
       jvps[fi::gaussNewtonJvpName(jvp)] = entry;
       std::cout << "s_val, " << g_vals.size() << " tasks, R = 4, J v by "
@@ -534,6 +583,7 @@ int main(int argc, char** argv) {
     j["s_val_epochs"] = s_val_jvp_seconds / epoch_seconds;
     j["s_val_jvps"] = jvps;
     j["jvp_step_scan"] = jvp_step_scan;
+    j["gauss_newton_step_seconds"] = gauss_newton_step;
     j["s_val_all_tasks"] = {
         {"tasks", task_names},
         {"repeats", all_tasks.repeats},

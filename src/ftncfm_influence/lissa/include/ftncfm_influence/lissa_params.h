@@ -38,7 +38,8 @@ struct LissaParams {
   int64_t power_iterations = 20;   // max power-iteration steps per eigenvalue estimate
   int64_t power_batch_size = 256;  // samples of the Hessian that power iteration probes
   HessianKind hessian = HessianKind::kGaussNewton;
-  GaussNewtonJvp gauss_newton_jvp = GaussNewtonJvp::kForwardMode;  // Gauss-Newton only
+  // Gauss-Newton only, the recursion's products only: the scale is estimated by forward mode.
+  GaussNewtonJvp gauss_newton_jvp = GaussNewtonJvp::kForwardMode;
   // Difference JVPs: the step h moves theta by this fraction of ||theta|| (h ||v|| = it x
   // ||theta||)
   double jvp_relative_step = 1e-5;
