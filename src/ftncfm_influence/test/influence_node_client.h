@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,26 @@
 namespace ftncfm::test {
 
 using ScoreClient = ActionTestClient<ftncfm_msgs::ScoreInfluenceAction>;
+
+// True once the client's goal has reported the scoring stage (s_val done) within timeout_s.
+inline bool waitForScoringStage(ScoreClient& client, double timeout_s) {
+  return client.waitForFeedback(
+      [](const auto& feedback) {
+        for (const auto& f : feedback) {
+          if (f.progress.stage == "scoring") return true;
+        }
+        return false;
+      },
+      timeout_s);
+}
+
+// Lines in a text file (0 when it does not exist): a journal's key line plus one per shard.
+inline size_t fileLineCount(const std::string& path) {
+  std::ifstream in(path);
+  size_t lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  return lines;
+}
 
 // The goal whose job equals tinyJobParams(files) under the test configuration.
 inline ftncfm_msgs::ScoreInfluenceGoal tinyGoal(const test::ModelFixtureFiles& files,

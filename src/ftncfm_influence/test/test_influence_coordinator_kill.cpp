@@ -20,13 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-size_t lineCount(const std::string& path) {
-  std::ifstream in(path);
-  size_t lines = 0;
-  for (std::string line; std::getline(in, line);) ++lines;
-  return lines;
-}
-
 TEST(InfluenceCoordinatorKill, ARelaunchedCoordinatorResumesFromItsJournal) {
   test::TempDir dir("influence_coordinator_kill");
   const test::ModelFixtureFiles files = test::writeModelFixture(dir.file("fixture"));
@@ -49,10 +42,10 @@ TEST(InfluenceCoordinatorKill, ARelaunchedCoordinatorResumesFromItsJournal) {
     test::ScoreClient client(ns + "score_influence");
     ASSERT_TRUE(client.connect(120.0));
     client.send(test::tinyGoal(files, output));
-    ASSERT_TRUE(test::waitUntil([&] { return lineCount(journal) >= 3; }, 120.0))
+    ASSERT_TRUE(test::waitUntil([&] { return test::fileLineCount(journal) >= 3; }, 120.0))
         << "fewer than 2 shards journalled (the first line is the key)";
     coordinator.kill();
-    journalled_before_kill = lineCount(journal) - 1;
+    journalled_before_kill = test::fileLineCount(journal) - 1;
   }
   ASSERT_FALSE(fs::exists(output));
   test::ChildGroup coordinator({COORDINATOR_BIN});

@@ -78,13 +78,7 @@ TEST_F(InfluenceFaults, CancelLeavesNoResultsFile) {
       });
   const std::string out_dir = dir_ + "/cancelled";
   client_.send(test::tinyGoal(files_, out_dir + "/influence.json"));
-  const bool scoring = client_.waitForFeedback(
-      [](const auto& feedback) {
-        for (const auto& f : feedback)
-          if (f.progress.stage == "scoring") return true;
-        return false;
-      },
-      90.0);
+  const bool scoring = test::waitForScoringStage(client_, 90.0);
   ASSERT_TRUE(scoring) << "no scoring feedback before the deadline";
   client_.client().cancelGoal();
   ASSERT_TRUE(client_.wait(90.0));

@@ -24,13 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-size_t lineCount(const std::string& path) {
-  std::ifstream in(path);
-  size_t lines = 0;
-  for (std::string line; std::getline(in, line);) ++lines;
-  return lines;
-}
-
 TEST(InfluenceMasterRestart, AJobWhoseMasterRestartsIsAbortedWithTheReasonThenResumed) {
   test::TempDir dir("influence_master_restart");
   const test::ModelFixtureFiles files = test::writeModelFixture(dir.file("fixture"));
@@ -53,16 +46,9 @@ TEST(InfluenceMasterRestart, AJobWhoseMasterRestartsIsAbortedWithTheReasonThenRe
     test::ScoreClient client(ns + "score_influence");
     ASSERT_TRUE(client.connect(120.0));
     client.send(test::tinyGoal(files, output));
-    ASSERT_TRUE(client.waitForFeedback(
-        [](const auto& feedback) {
-          for (const auto& f : feedback) {
-            if (f.progress.stage == "scoring") return true;
-          }
-          return false;
-        },
-        120.0));
+    ASSERT_TRUE(test::waitForScoringStage(client, 120.0));
     // At least one shard journalled (the first line is the key), so the resume below has work kept.
-    ASSERT_TRUE(test::waitUntil([&] { return lineCount(journal) >= 2; }, 120.0));
+    ASSERT_TRUE(test::waitUntil([&] { return test::fileLineCount(journal) >= 2; }, 120.0));
 
     ASSERT_TRUE(test::restartOwnMaster(master, 120.0)) << "the master did not restart";
 
@@ -84,7 +70,7 @@ TEST(InfluenceMasterRestart, AJobWhoseMasterRestartsIsAbortedWithTheReasonThenRe
   // Started again under the new master, as respawn or a new launch does: the aborted job kept its
   // journal (only a cancel removes it), so the same goal resumes where the restart ended it.
   ASSERT_TRUE(fs::exists(journal)) << "the aborted job removed its journal";
-  const size_t journalled = lineCount(journal) - 1;
+  const size_t journalled = test::fileLineCount(journal) - 1;
   ASSERT_GE(journalled, 1u);
   test::setTinyCoordinatorParams(ns);  // the new master has none of the old one's parameters
   test::ChildGroup coordinator_again({COORDINATOR_BIN});
@@ -125,14 +111,7 @@ TEST(InfluenceMasterRestart, AJobWhoseMasterStaysAwayIsAbortedWithTheReason) {
   ASSERT_TRUE(client.connect(120.0));
   const std::string output = dir.file("out/influence.json");
   client.send(test::tinyGoal(files, output));
-  ASSERT_TRUE(client.waitForFeedback(
-      [](const auto& feedback) {
-        for (const auto& f : feedback) {
-          if (f.progress.stage == "scoring") return true;
-        }
-        return false;
-      },
-      120.0));
+  ASSERT_TRUE(test::waitForScoringStage(client, 120.0));
 
   master->kill();  // gone, and nothing starts it again
 

@@ -12,8 +12,10 @@
 #include <signal.h>
 
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_ros/master_watch.h"
@@ -30,25 +32,42 @@ std::string readFile(const std::string& path) {
   return text.str();
 }
 
-TEST(IngestMasterRestart, AnIdleNodeWhoseMasterRestartsExitsNonZeroSayingWhy) {
-  test::TempDir dir("ingest_master_restart");
-  auto master = test::startOwnMaster(120.0);
-  ASSERT_TRUE(master) << "no master";
-  ros::start();
-  const std::string log = dir.file("ingest_node.log");
-  test::ChildGroup node({INGEST_NODE_BIN, "__name:=ingest_node", "_serve_action:=true"}, log);
-  // Up and idle (its action server started, its parameters read from the first master): the
-  // restart must be the only thing that changes.
-  test::ActionTestClient<ftncfm_msgs::IngestBagsAction> client("/ingest_node/ingest_bags");
-  ASSERT_TRUE(client.connect(120.0)) << "ingest_node did not come up: " << readFile(log);
-  EXPECT_FALSE(node.waitExit(0.0)) << "it exited before the restart: " << readFile(log);
+// Its own master and an idle ingest_node serving IngestBags, its action connected (its parameters
+// read from the first master): what the master does next is the only thing that changes.
+class IngestMasterRestart : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    master_ = test::startOwnMaster(120.0);
+    ASSERT_TRUE(master_) << "no master";
+    ros::start();
+    node_ = std::make_unique<test::ChildGroup>(
+        std::vector<std::string>{INGEST_NODE_BIN, "__name:=ingest_node", "_serve_action:=true"},
+        log_);
+    client_ = std::make_unique<test::ActionTestClient<ftncfm_msgs::IngestBagsAction>>(
+        "/ingest_node/ingest_bags");
+    ASSERT_TRUE(client_->connect(120.0)) << "ingest_node did not come up: " << readFile(log_);
+  }
 
-  ASSERT_TRUE(test::restartOwnMaster(master, 120.0)) << "the master did not restart";
+  // Restarts the master and expects the node to exit with kExitMasterRestarted; its log.
+  std::string restartAndExpectExit() {
+    EXPECT_TRUE(test::restartOwnMaster(master_, 120.0)) << "the master did not restart";
+    const auto status = node_->waitExit(120.0);
+    EXPECT_TRUE(status) << "the node still runs after the restart: " << readFile(log_);
+    if (status) {
+      EXPECT_EQ(*status, ftncfm_ros::kExitMasterRestarted) << readFile(log_);
+    }
+    return readFile(log_);
+  }
 
-  const auto status = node.waitExit(120.0);
-  ASSERT_TRUE(status) << "the node still runs after the restart: " << readFile(log);
-  EXPECT_EQ(*status, ftncfm_ros::kExitMasterRestarted) << readFile(log);
-  const std::string output = readFile(log);
+  test::TempDir dir_{"ingest_master_restart", test::TempDir::kPerTest};
+  const std::string log_ = dir_.file("ingest_node.log");
+  std::unique_ptr<test::ChildGroup> master_, node_;
+  std::unique_ptr<test::ActionTestClient<ftncfm_msgs::IngestBagsAction>> client_;
+};
+
+TEST_F(IngestMasterRestart, AnIdleNodeWhoseMasterRestartsExitsNonZeroSayingWhy) {
+  EXPECT_FALSE(node_->waitExit(0.0)) << "it exited before the restart: " << readFile(log_);
+  const std::string output = restartAndExpectExit();
   EXPECT_NE(output.find("the ROS master at http://127.0.0.1:" + test::ownMasterPort() +
                         " was restarted under this node"),
             std::string::npos)
@@ -58,33 +77,20 @@ TEST(IngestMasterRestart, AnIdleNodeWhoseMasterRestartsExitsNonZeroSayingWhy) {
   EXPECT_NE(output.find("respawn=\"true\""), std::string::npos) << output;
 }
 
-TEST(IngestMasterRestart, AnIdleNodeWaitsForAMasterThatIsOnlyAway) {
-  test::TempDir dir("ingest_master_away");
-  auto master = test::startOwnMaster(120.0);
-  ASSERT_TRUE(master) << "no master";
-  ros::start();
-  const std::string log = dir.file("ingest_node.log");
-  test::ChildGroup node({INGEST_NODE_BIN, "__name:=ingest_node", "_serve_action:=true"}, log);
-  test::ActionTestClient<ftncfm_msgs::IngestBagsAction> client("/ingest_node/ingest_bags");
-  ASSERT_TRUE(client.connect(120.0)) << "ingest_node did not come up: " << readFile(log);
-
+TEST_F(IngestMasterRestart, AnIdleNodeWaitsForAMasterThatIsOnlyAway) {
   // Stopped for three of the watch's one-second looks: its look-up gets no answer while the
   // master is away. The node must neither exit nor decide that the master was restarted.
-  master->signal(SIGSTOP);
-  EXPECT_FALSE(node.waitExit(3.0)) << "it exited while the master was away: " << readFile(log);
-  master->signal(SIGCONT);
+  master_->signal(SIGSTOP);
+  EXPECT_FALSE(node_->waitExit(3.0)) << "it exited while the master was away: " << readFile(log_);
+  master_->signal(SIGCONT);
   ASSERT_TRUE(test::waitUntil([] { return ros::master::check(); }, 120.0)) << "master not back";
-  EXPECT_FALSE(node.waitExit(0.0)) << "it exited when the master came back: " << readFile(log);
+  EXPECT_FALSE(node_->waitExit(0.0)) << "it exited when the master came back: " << readFile(log_);
   // Still registered with the master that came back (its look-up of the node's own service).
   EXPECT_TRUE(ros::service::exists("/ingest_node/get_loggers", false));
-  EXPECT_EQ(readFile(log).find("was restarted under this node"), std::string::npos)
-      << readFile(log);
-
+  EXPECT_EQ(readFile(log_).find("was restarted under this node"), std::string::npos)
+      << readFile(log_);
   // And its watch still works: a real restart afterwards ends it as in the test above.
-  ASSERT_TRUE(test::restartOwnMaster(master, 120.0)) << "the master did not restart";
-  const auto status = node.waitExit(120.0);
-  ASSERT_TRUE(status) << "the node still runs after the restart: " << readFile(log);
-  EXPECT_EQ(*status, ftncfm_ros::kExitMasterRestarted) << readFile(log);
+  restartAndExpectExit();
 }
 
 }  // namespace

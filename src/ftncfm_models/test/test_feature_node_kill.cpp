@@ -78,14 +78,17 @@ TEST(FeatureNodeKill, ARelaunchedNodeComputesTheSameFeatures) {
   const auto result = client.result();
   ASSERT_EQ(result->total_samples, data.samples.size());
   ros::NodeHandle nh;
-  auto service = nh.serviceClient<ftncfm_msgs::GetFeatureChunk>("/feature_node/get_feature_chunk");
+  // Persistent, as a client fetching every chunk would be: one connection, not one per chunk.
+  auto service = nh.serviceClient<ftncfm_msgs::GetFeatureChunk>("/feature_node/get_feature_chunk",
+                                                                /*persistent=*/true);
   ASSERT_TRUE(service.waitForExistence(ros::Duration(30.0)));
   std::set<std::string> seen;
   size_t position = 0;
   for (uint32_t c = 0; c < result->chunk_count; ++c) {
     ftncfm_msgs::GetFeatureChunk call;
     call.request.chunk_index = c;
-    ASSERT_TRUE(service.call(call)) << "chunk " << c;
+    ASSERT_TRUE(service.call(call))
+        << "chunk " << c << (node.waitExit(0.0) ? ": the node has exited" : ": the node runs");
     ASSERT_TRUE(call.response.success) << call.response.error;
     for (const auto& f : call.response.chunk.features) {
       ASSERT_LT(position, expected.size());
