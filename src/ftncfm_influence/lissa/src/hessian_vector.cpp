@@ -179,15 +179,15 @@ at::Tensor hessianVectorProduct(const RegressionProblem& problem, const at::Tens
 }
 
 PowerIterationResult powerIteration(const RegressionProblem& problem, const at::Tensor& idx,
-                                    const HessianProduct& product, int64_t max_iterations,
-                                    uint64_t seed, double shift, double tolerance) {
+                                    HessianKind kind, int64_t max_iterations, uint64_t seed,
+                                    double shift, double tolerance) {
   if (max_iterations <= 0)
     throw std::invalid_argument("power_iteration: max_iterations must be > 0");
   PowerIterationResult result;
   auto v = randomUnitVector(parameterCount(problem), seed, problem.params[0].options());
   double previous = 0.0;
   for (int64_t it = 1; it <= max_iterations; ++it) {
-    auto w = hessianVectorProduct(problem, idx, v, product) - shift * v;
+    auto w = hessianVectorProduct(problem, idx, v, kind) - shift * v;
     const double rayleigh = at::dot(v, w).item<double>();
     const double norm = w.norm().item<double>();
     if (!std::isfinite(rayleigh) || !std::isfinite(norm)) {
@@ -212,8 +212,7 @@ PowerIterationResult powerIteration(const RegressionProblem& problem, const at::
 }
 
 SpectrumEstimate estimateSpectrum(const RegressionProblem& problem, const at::Tensor& idx,
-                                  const HessianProduct& product, int64_t max_iterations,
-                                  uint64_t seed) {
+                                  HessianKind kind, int64_t max_iterations, uint64_t seed) {
   if (max_iterations <= 0)
     throw std::invalid_argument("estimate_spectrum: max_iterations must be > 0");
   const auto float_options = problem.params[0].options();
@@ -223,7 +222,7 @@ SpectrumEstimate estimateSpectrum(const RegressionProblem& problem, const at::Te
   std::vector<double> alpha, beta;
   auto q = randomUnitVector(parameterCount(problem), seed, float_options).to(at::kDouble);
   for (int64_t j = 0; j < steps; ++j) {
-    auto w = hessianVectorProduct(problem, idx, q.to(float_options), product).to(at::kDouble);
+    auto w = hessianVectorProduct(problem, idx, q.to(float_options), kind).to(at::kDouble);
     const double a = at::dot(w, q).item<double>();
     if (!std::isfinite(a) || !at::isfinite(w).all().item<bool>()) {
       throw NonFiniteError(

@@ -82,18 +82,18 @@ LissaResult resolveLissaScale(const RegressionProblem& problem,
     std::mt19937_64 rng(params.seed ^ kPowerSeedOffset);
     auto probe = indexTensor(draw_minibatch(pool, params.power_batch_size, rng));
     const uint64_t seed = params.seed ^ kPowerSeedOffset;
-    // The scale decides the effective damping d * s, hence which system is solved: it is always
-    // estimated with forward-mode J v, so a difference JVP changes the recursion's products only
-    // (along the top eigenvector a difference step errs most, and an unconverged power
-    // iteration amplified that into a 7 % lower scale on one guide).
-    const HessianProduct product(params.hessian);
+    // The scale decides the effective damping d * s, hence which system is solved: it is
+    // estimated with forward-mode J v (a kind alone) whatever the recursion's JVP, so a difference
+    // JVP changes the recursion's products only (along the top eigenvector a difference step errs
+    // most, and an unconverged power iteration amplified that into a 7 % lower scale on a guide).
     if (exact) {
-      auto spectrum = estimateSpectrum(problem, probe, product, params.power_iterations, seed);
+      auto spectrum =
+          estimateSpectrum(problem, probe, params.hessian, params.power_iterations, seed);
       r.lambda_max = spectrum.lambda_max;
       r.lambda_min = spectrum.lambda_min;
     } else {
       r.lambda_max =
-          powerIteration(problem, probe, product, params.power_iterations, seed).eigenvalue;
+          powerIteration(problem, probe, params.hessian, params.power_iterations, seed).eigenvalue;
     }
   }
   if (need_max) {

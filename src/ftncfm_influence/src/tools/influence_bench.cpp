@@ -83,18 +83,21 @@ double eliteOverlap(const std::vector<double>& a, const std::vector<double>& b,
   return static_cast<double>(shared) / static_cast<double>(ea.size());
 }
 
+// A seeded draw of `size` samples of `train` (all of them when fewer).
+at::Tensor seededBatch(std::vector<int64_t> train, int64_t size, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::shuffle(train.begin(), train.end(), rng);
+  train.resize(std::min(train.size(), static_cast<size_t>(size)));
+  return fi::indexTensor(train);
+}
+
 // How far a difference JVP's Gauss-Newton product is from forward mode's, by the step, on a
 // seeded probe batch of the power iteration's size: along a random direction and along the top
 // eigenvector (20 forward-mode power steps), where the scale estimate looks. Relative error of
 // H v and the Rayleigh quotient v^T H v there.
 json jvpStepScan(const fi::RegressionProblem& problem, const std::vector<int64_t>& train,
                  uint64_t seed) {
-  fi::LissaParams defaults;
-  std::vector<int64_t> probe = train;
-  std::mt19937_64 rng(seed);
-  std::shuffle(probe.begin(), probe.end(), rng);
-  probe.resize(std::min(probe.size(), static_cast<size_t>(defaults.power_batch_size)));
-  const auto idx = fi::indexTensor(probe);
+  const auto idx = seededBatch(train, fi::LissaParams{}.power_batch_size, seed);
   const int64_t n = fi::parameterCount(problem);
   at::manual_seed(seed);
   auto random = at::randn({n}, problem.params.front().options());
@@ -139,12 +142,7 @@ json jvpStepScan(const fi::RegressionProblem& problem, const std::vector<int64_t
 // medians of `rounds`.
 json gaussNewtonStepTimes(const fi::RegressionProblem& problem, const std::vector<int64_t>& train,
                           uint64_t seed, int rounds) {
-  fi::LissaParams defaults;
-  std::vector<int64_t> batch = train;
-  std::mt19937_64 rng(seed + 1);
-  std::shuffle(batch.begin(), batch.end(), rng);
-  batch.resize(std::min(batch.size(), static_cast<size_t>(defaults.minibatch_size)));
-  const auto idx = fi::indexTensor(batch);
+  const auto idx = seededBatch(train, fi::LissaParams{}.minibatch_size, seed + 1);
   at::manual_seed(seed + 1);
   std::vector<at::Tensor> vs;
   for (int t = 0; t < 9; ++t) vs.push_back(at::randn({fi::parameterCount(problem)}));
@@ -167,7 +165,7 @@ json gaussNewtonStepTimes(const fi::RegressionProblem& problem, const std::vecto
     out[name] = {{"seconds_median", median(runs)},
                  {"speedup_vs_forward_mode", reference / median(runs)},
                  {"runs", runs}};
-    std::cout << "Gauss-Newton step, 9 vectors, batch " << batch.size() << ", J v by " << name
+    std::cout << "Gauss-Newton step, 9 vectors, batch " << idx.numel() << ", J v by " << name
               << ": " << median(runs) << " s (" << reference / median(runs) << "x forward mode)"
               << std::endl;
   }

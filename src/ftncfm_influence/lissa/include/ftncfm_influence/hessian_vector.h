@@ -59,8 +59,8 @@ struct PowerIterationResult {
 // Dominant eigenvalue of (H - shift I) on idx, from a seeded random start; stops when the Rayleigh
 // quotient changes by less than tolerance (relative) or after max_iterations.
 PowerIterationResult powerIteration(const RegressionProblem& problem, const at::Tensor& idx,
-                                    const HessianProduct& product, int64_t max_iterations,
-                                    uint64_t seed, double shift = 0.0, double tolerance = 1e-3);
+                                    HessianKind kind, int64_t max_iterations, uint64_t seed,
+                                    double shift = 0.0, double tolerance = 1e-3);
 
 struct SpectrumEstimate {
   double lambda_max = 0.0;
@@ -72,7 +72,6 @@ struct SpectrumEstimate {
 // too, but when |lambda_min| << lambdaMax (a nearly trained net) its convergence ratio is about
 // 1 - |lambda_min| / lambda_max: thousands of steps; Lanczos gets close in tens.
 SpectrumEstimate estimateSpectrum(const RegressionProblem& problem, const at::Tensor& idx,
-                                  const HessianProduct& product, int64_t max_iterations,
-                                  uint64_t seed);
+                                  HessianKind kind, int64_t max_iterations, uint64_t seed);
 
 }  // namespace ftncfm::influence
