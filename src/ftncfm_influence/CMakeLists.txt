@@ -101,8 +101,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_influence_coordinator_kill test/test_influence_coordinator_kill.cpp)
   target_compile_definitions(test_influence_coordinator_kill PRIVATE
     COORDINATOR_BIN="$<TARGET_FILE:influence_coordinator>" WORKER_BIN="$<TARGET_FILE:influence_worker>")
+  # Both nodes under a file-size limit (prlimit): the goal aborted naming the file, the worker alive.
+  catkin_add_gtest(test_influence_file_size_limit test/test_influence_file_size_limit.cpp)
+  target_compile_definitions(test_influence_file_size_limit PRIVATE
+    COORDINATOR_BIN="$<TARGET_FILE:influence_coordinator>" WORKER_BIN="$<TARGET_FILE:influence_worker>")
   foreach(ros_test test_influence_nodes test_influence_faults test_influence_master_restart
-          test_influence_coordinator_kill)
+          test_influence_coordinator_kill test_influence_file_size_limit)
     target_link_libraries(${ros_test} ftncfm_influence ${catkin_LIBRARIES})
     add_dependencies(${ros_test} ${catkin_EXPORTED_TARGETS} influence_coordinator influence_worker)
   endforeach()

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -10,6 +12,12 @@
 namespace ftncfm {
 namespace {
 namespace fs = std::filesystem;
+
+// The reason a write to the cache failed (a full disk, a file-size limit), naming the blob's file.
+[[noreturn]] void failCacheWrite(const std::string& path, int error) {
+  throw std::runtime_error("cannot write the blob cache file '" + path +
+                           "': " + (error != 0 ? std::strerror(error) : "write error"));
+}
 }  // namespace
 
 BlobInfo describeBlob(const std::string& path) {
@@ -61,8 +69,9 @@ std::string BlobCache::ensure(const std::string& checksum, uint64_t expected_byt
   const std::string tmp = path + ".part" + std::to_string(::getpid());
   try {
     fs::create_directories(dir_);  // someone may have cleared the cache meanwhile
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    if (!out) failCacheWrite(tmp, errno);
     uint64_t offset = 0;
     uint64_t total = expected_bytes;
     while (offset < total) {
@@ -71,12 +80,16 @@ std::string BlobCache::ensure(const std::string& checksum, uint64_t expected_byt
         throw std::runtime_error("blob " + checksum + ": empty piece at offset " +
                                  std::to_string(offset) + " of " + std::to_string(total));
       }
+      errno = 0;
       out.write(reinterpret_cast<const char*>(piece.data()),
                 static_cast<std::streamsize>(piece.size()));
+      // Stops at the first failed piece: the rest of a large blob would fail the same way.
+      if (!out) failCacheWrite(tmp, errno);
       offset += piece.size();
     }
+    errno = 0;
     out.close();
-    if (!out) throw std::runtime_error("write error in " + tmp);
+    if (!out) failCacheWrite(tmp, errno);
     if (total != expected_bytes) {
       throw std::runtime_error("blob " + checksum + " has " + std::to_string(total) +
                                " bytes, the assignment said " + std::to_string(expected_bytes));

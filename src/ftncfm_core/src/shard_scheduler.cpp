@@ -12,17 +12,41 @@ ShardScheduler::ShardScheduler(size_t shards, double heartbeat_timeout)
 std::optional<uint32_t> ShardScheduler::assign(const std::string& worker, double now) {
   last_seen_[worker] = now;
   for (auto& shard : state_) {
-    if (!shard.complete && shard.holder == worker) shard.holder.clear();
+    if (shard.complete || shard.holder != worker) continue;
+    shard.holder.clear();
+    if (!gaveUp(shard, worker)) shard.given_up_by.push_back(worker);
   }
-  for (size_t i = 0; i < state_.size(); ++i) {
-    ShardState& shard = state_[i];
-    if (shard.complete || !shard.holder.empty()) continue;
-    if (!shard.attempts.empty()) ++reassignments_;
-    shard.holder = worker;
-    shard.attempts.push_back(worker);
-    return static_cast<uint32_t>(i);
+  // A shard this worker gave up goes to it again only when every live worker gave it up: a
+  // worker that fails every shard (a full disk) would otherwise take the lowest shard back each
+  // time it asks and starve the job, while a lone worker still retries.
+  const auto takeable = [&](const ShardState& shard) {
+    if (shard.complete || !shard.holder.empty()) return false;
+    if (!gaveUp(shard, worker)) return true;
+    for (const auto& [other, seen] : last_seen_) {
+      if (now - seen <= timeout_ && !gaveUp(shard, other)) return false;
+    }
+    return true;
+  };
+  for (size_t pass = 0; pass < 2; ++pass) {
+    for (size_t i = 0; i < state_.size(); ++i) {
+      ShardState& shard = state_[i];
+      // First the shards this worker has not given up, then the rest it may take.
+      if (pass == 0 ? gaveUp(shard, worker) : !gaveUp(shard, worker)) continue;
+      if (!takeable(shard)) continue;
+      if (!shard.attempts.empty()) ++reassignments_;
+      shard.holder = worker;
+      shard.attempts.push_back(worker);
+      return static_cast<uint32_t>(i);
+    }
   }
   return std::nullopt;
+}
+
+bool ShardScheduler::gaveUp(const ShardState& shard, const std::string& worker) {
+  for (const auto& w : shard.given_up_by) {
+    if (w == worker) return true;
+  }
+  return false;
 }
 
 void ShardScheduler::heartbeat(const std::string& worker, double now) { last_seen_[worker] = now; }

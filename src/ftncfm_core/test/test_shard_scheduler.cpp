@@ -26,13 +26,44 @@ TEST(ShardSchedulerTest, ReassignsSilentWorkersAndAcceptsOneResultPerShard) {
   EXPECT_TRUE(s.complete(2, "c"));   // the late original result still counts, once
   EXPECT_FALSE(s.complete(2, "d"));  // the duplicate is dropped
   EXPECT_EQ(s.scoredBy(2), "c");
-  // A worker asking again while holding a shard gave it up (restart): it is freed first.
-  EXPECT_EQ(s.assign("a", 2.0), 0u);
+  // A worker asking again while holding a shard gave it up (restart): it is freed first, and
+  // the lone live worker takes it again.
+  EXPECT_EQ(s.assign("a", 3.0), 0u);
   EXPECT_EQ(s.attempts(0), (std::vector<std::string>{"a", "a"}));
   EXPECT_TRUE(s.complete(0, "a"));
   EXPECT_TRUE(s.complete(1, "b"));
   EXPECT_TRUE(s.done());
   EXPECT_THROW(s.complete(3, "a"), std::out_of_range);
+}
+
+// Issue 15: a worker that fails every shard it is given (it cannot cache the data: a full disk)
+// asks again at once. Before, it took the lowest shard back each time and the job never ended;
+// now a given-up shard goes to another live worker, and the failing one only gets shards that
+// every live worker has given up.
+TEST(ShardSchedulerTest, AWorkerThatGivesUpEveryShardDoesNotStarveTheOthers) {
+  ShardScheduler s(2, 10.0);
+  EXPECT_EQ(s.assign("failing", 0.0), 0u);
+  EXPECT_EQ(s.assign("failing", 0.1), 1u);  // gave 0 up: first a shard it has not tried
+  EXPECT_EQ(s.assign("failing", 0.2), 0u);  // gave both up, alone: it retries
+  s.heartbeat("healthy", 0.3);
+  EXPECT_EQ(s.assign("failing", 0.4), std::nullopt);  // the healthy worker has given up neither
+  EXPECT_EQ(s.assign("healthy", 0.5), 0u);
+  EXPECT_TRUE(s.complete(0, "healthy"));
+  EXPECT_EQ(s.assign("healthy", 0.6), 1u);
+  EXPECT_TRUE(s.complete(1, "healthy"));
+  EXPECT_TRUE(s.done());
+  EXPECT_EQ(s.attempts(0), (std::vector<std::string>{"failing", "failing", "healthy"}));
+}
+
+TEST(ShardSchedulerTest, AShardEveryLiveWorkerGaveUpIsRetried) {
+  ShardScheduler s(1, 1.0);
+  EXPECT_EQ(s.assign("a", 0.0), 0u);
+  EXPECT_FALSE(s.assign("b", 0.0).has_value());  // held by a
+  EXPECT_FALSE(s.assign("a", 0.1).has_value());  // a gave it up; b has not
+  EXPECT_EQ(s.assign("b", 0.2), 0u);
+  EXPECT_EQ(s.assign("b", 0.3), 0u);  // b gave it up too: every live worker did, so it retries
+  EXPECT_EQ(s.expire(2.0), std::vector<uint32_t>{0});  // b silent: freed, not given up
+  EXPECT_EQ(s.assign("c", 2.0), 0u);                   // a newcomer takes it
 }
 
 }  // namespace

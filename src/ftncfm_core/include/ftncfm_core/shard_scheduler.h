@@ -25,7 +25,8 @@ class ShardScheduler {
   ShardScheduler(size_t shards, double heartbeat_timeout);
 
   // The lowest free shard for `worker`, or none (all held or done). A worker that asks while it
-  // still holds a shard has evidently given it up (restarted): that shard is freed first.
+  // still holds a shard has evidently given it up (it failed or restarted): that shard is freed
+  // first, and given to this worker again only when every live worker has given it up.
   std::optional<uint32_t> assign(const std::string& worker, double now);
   // Any heartbeat keeps every shard of that worker alive.
   void heartbeat(const std::string& worker, double now);
@@ -52,8 +53,10 @@ class ShardScheduler {
     std::string holder;  // "" = free
     bool complete = false;
     std::vector<std::string> attempts;
+    std::vector<std::string> given_up_by;  // workers that asked again while holding it
     std::string scored_by;
   };
+  static bool gaveUp(const ShardState& shard, const std::string& worker);
   const ShardState& at(uint32_t shard) const;
 
   std::vector<ShardState> state_;
