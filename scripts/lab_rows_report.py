@@ -65,6 +65,8 @@ def main():
     os.replace(args.json + ".tmp", args.json)
     print(json.dumps({"rows": {n: [round(v, 3) for v in r["seeds"].values()] for n, r in rows.items()},
                       "tests": {n: {"t": round(t["t"], 2), "p": round(t["p"], 4),
+                                  "seed_sign": [t["seed_sign"]["wins"], t["seed_sign"]["losses"],
+                                                round(t["seed_sign"]["p"], 4)],
                                     "mcnemar": ([t["mcnemar"].get("b"), t["mcnemar"].get("c"),
                                                  round(t["mcnemar"]["p"], 4)]
                                                 if t["mcnemar"] else None)}

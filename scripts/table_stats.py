@@ -68,14 +68,29 @@ def paired_t_test(a, b):
             "mean_difference": mean}
 
 
+def binomial_two_sided_p(b, c):
+    """The exact two-sided binomial p of b successes against c under p = 1/2 (1 when b + c = 0)."""
+    n = b + c
+    if n == 0:
+        return 1.0
+    tail = sum(math.comb(n, i) for i in range(min(b, c) + 1)) / 2.0 ** n
+    return min(1.0, 2.0 * tail)
+
+
 def mcnemar_exact(pairs):
     """McNemar's exact test over paired binary outcomes [(a_success, b_success), ...]:
     {"b": a only, "c": b only, "p"} with the two-sided binomial p of the discordant pairs."""
     b = sum(1 for x, y in pairs if x and not y)
     c = sum(1 for x, y in pairs if y and not x)
-    n = b + c
-    if n == 0:
-        return {"b": 0, "c": 0, "p": 1.0, "pairs": len(pairs)}
-    k = min(b, c)
-    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2.0 ** n
-    return {"b": b, "c": c, "p": min(1.0, 2.0 * tail), "pairs": len(pairs)}
+    return {"b": b, "c": c, "p": binomial_two_sided_p(b, c), "pairs": len(pairs)}
+
+
+def sign_test(a, b):
+    """The sign test of paired values a against b (e.g. per-seed success of two rows):
+    {"wins": a > b, "losses": a < b, "ties", "p"}; ties are left out of the binomial."""
+    if len(a) != len(b):
+        raise ValueError("a sign test needs two equally long lists")
+    wins = sum(1 for x, y in zip(a, b) if x > y)
+    losses = sum(1 for x, y in zip(a, b) if x < y)
+    return {"wins": wins, "losses": losses, "ties": len(a) - wins - losses,
+            "p": binomial_two_sided_p(wins, losses)}

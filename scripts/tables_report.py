@@ -16,7 +16,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from coreset_rows_table import FAMILIES, family  # noqa: E402
-from table_stats import mcnemar_exact, paired_t_test  # noqa: E402
+from table_stats import mcnemar_exact, paired_t_test, sign_test  # noqa: E402
 
 BEGIN = "<!-- tables:begin (scripts/tables_report.py writes this part) -->"
 END = "<!-- tables:end -->"
@@ -155,8 +155,9 @@ def summarize_row(name, directory, stage_seconds):
 
 
 def comparisons(rows, eps, reference="ftncfm_5", others=COMPARED):
-    """The paired t-test over (training seed, task) success rates and McNemar's test over the
-    paired evaluation episodes of `reference` against each of `others`, on their common seeds."""
+    """The paired t-test over (training seed, task) success rates, McNemar's test over the paired
+    evaluation episodes and the sign test over the per-seed successes of `reference` against each
+    of `others`, on their common seeds."""
     tests = {}
     if reference not in rows:
         return tests
@@ -176,7 +177,10 @@ def comparisons(rows, eps, reference="ftncfm_5", others=COMPARED):
         if len(a) < 2:
             continue
         test = paired_t_test(a, b)
-        test.update({"against": reference, "seeds": common,
+        # Per training seed: does the reference row win more seeds than it loses?
+        seed_sign = sign_test([rows[reference]["per_seed"][s]["success"] for s in common],
+                              [rows[other]["per_seed"][s]["success"] for s in common])
+        test.update({"against": reference, "seeds": common, "seed_sign": seed_sign,
                      "mcnemar": mcnemar_exact(pairs) if pairs else None})
         tests[other] = test
     return tests

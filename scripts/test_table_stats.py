@@ -8,7 +8,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from junit import report_check  # noqa: E402
-from table_stats import mcnemar_exact, paired_t_test, student_t_two_sided_p  # noqa: E402
+from table_stats import mcnemar_exact, paired_t_test, sign_test, student_t_two_sided_p  # noqa: E402
 
 
 def close(a, b, tol):
@@ -40,6 +40,13 @@ def problems():
     r = mcnemar_exact([(True, True), (False, False)])
     if r["p"] != 1.0:
         found.append(f"McNemar without discordant pairs: {r}, expected p 1")
+    # Sign test: 9 seeds won, 1 lost -> binom.test(1, 10) p 0.02148; a tie is left out.
+    r = sign_test([0.5] * 9 + [0.1, 0.3], [0.2] * 9 + [0.2, 0.3])
+    if (r["wins"], r["losses"], r["ties"]) != (9, 1, 1) or not close(r["p"], 0.021484375, 1e-12):
+        found.append(f"sign test 9/1/1: {r}, expected wins 9 losses 1 ties 1 p 0.021484")
+    r = sign_test([0.1, 0.2], [0.1, 0.2])
+    if r["p"] != 1.0 or r["ties"] != 2:
+        found.append(f"sign test of equal rows: {r}, expected p 1")
     return found
 
 
