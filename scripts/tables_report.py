@@ -443,6 +443,8 @@ def main():
     for name in ("--tables-dir", "--full", "--json", "--markdown", "--images", "--commit",
                  "--guide-dir", "--influence", "--stage2-dir"):
         parser.add_argument(name, required=True)
+    parser.add_argument("--allow-dropping-rows", action="store_true",
+                        help="write even when rows of the existing --json have no units here")
     args = parser.parse_args()
 
     stage_seconds = {
@@ -460,6 +462,15 @@ def main():
             if summary:
                 rows[name] = summary
                 eps[name] = per_seed_eps
+    # A tables folder that lacks rows the existing JSON has (another machine made them, their
+    # per-episode files are not here) would silently drop them from the tables of record.
+    previous = (load_json(args.json, {}) or {}).get("rows", {})
+    dropped = sorted(set(previous) - set(rows))
+    if dropped and not args.allow_dropping_rows:
+        sys.exit(f"tables_report: {args.json} has rows {', '.join(dropped)} that {args.tables_dir} "
+                 "has no units of (their per-episode files are not on this machine): nothing "
+                 "written. Run those rows here (make tables PHASE=...), or pass "
+                 "--allow-dropping-rows to write the tables without them.")
     full = full_row(args.full)
     tests = comparisons(rows, eps)
     reporting = [s for r in rows.values() if r["seed_range"] == "reporting" for s in r["seeds"]]

@@ -6,6 +6,7 @@ and the results.md section replaced in place on a second run rather than appende
 Usage: test_tables_report.py [JUNIT_XML]"""
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -104,6 +105,19 @@ def problems():
         difference = json.load(open(os.path.join(tmp, "rerun.json")))["difference"]
         if run.returncode != 1 or abs(difference + 1 / 6) > 1e-12:
             found.append(f"rerun check 1/6 lower: exit {run.returncode}, difference {difference}")
+        # A folder without a row the JSON has: refused, nothing written; written when allowed.
+        with open(out) as f:
+            before = f.read()
+        shutil.rmtree(os.path.join(tables, "random_5"))
+        run = subprocess.run(cmd, capture_output=True, text=True)
+        with open(out) as f:
+            after = f.read()
+        if run.returncode == 0 or "has rows random_5 that" not in run.stderr or after != before:
+            found.append(f"dropping random_5: exit {run.returncode}, {run.stderr.strip()[-300:]}, "
+                         f"json {'unchanged' if after == before else 'rewritten'}")
+        run = subprocess.run(cmd + ["--allow-dropping-rows"], capture_output=True, text=True)
+        if run.returncode != 0 or "random_5" in json.load(open(out))["rows"]:
+            found.append(f"--allow-dropping-rows: exit {run.returncode} {run.stderr.strip()[-300:]}")
         with open(md) as f:
             text = f.read()
         if text.count("tables:begin") != 1 or "kept text" not in text:
