@@ -19,20 +19,18 @@ std::optional<uint32_t> ShardScheduler::assign(const std::string& worker, double
   // A shard this worker gave up goes to it again only when every live worker gave it up: a
   // worker that fails every shard (a full disk) would otherwise take the lowest shard back each
   // time it asks and starve the job, while a lone worker still retries.
-  const auto takeable = [&](const ShardState& shard) {
-    if (shard.complete || !shard.holder.empty()) return false;
-    if (!gaveUp(shard, worker)) return true;
+  const auto everyLiveWorkerGaveUp = [&](const ShardState& shard) {
     for (const auto& [other, seen] : last_seen_) {
       if (now - seen <= timeout_ && !gaveUp(shard, other)) return false;
     }
     return true;
   };
-  for (size_t pass = 0; pass < 2; ++pass) {
+  // First the free shards this worker has not given up, then those it may retry.
+  for (const bool retry : {false, true}) {
     for (size_t i = 0; i < state_.size(); ++i) {
       ShardState& shard = state_[i];
-      // First the shards this worker has not given up, then the rest it may take.
-      if (pass == 0 ? gaveUp(shard, worker) : !gaveUp(shard, worker)) continue;
-      if (!takeable(shard)) continue;
+      if (shard.complete || !shard.holder.empty() || gaveUp(shard, worker) != retry) continue;
+      if (retry && !everyLiveWorkerGaveUp(shard)) continue;
       if (!shard.attempts.empty()) ++reassignments_;
       shard.holder = worker;
       shard.attempts.push_back(worker);

@@ -5,11 +5,10 @@
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
-#include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <vector>
 
 #include "ftncfm_core/job_files.h"
@@ -28,12 +27,9 @@ struct MemoryBlob {
   std::string checksum;
   int calls = 0;
 
-  MemoryBlob(size_t size, const std::string& scratch) : bytes(size) {
+  explicit MemoryBlob(size_t size) : bytes(size) {
     for (size_t i = 0; i < size; ++i) bytes[i] = static_cast<uint8_t>((i * 131) ^ (i >> 7));
-    std::ofstream(scratch, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(size));
-    checksum = fileChecksum(scratch);
-    fs::remove(scratch);
+    checksum = hex64(fnv1a64(bytes.data(), bytes.size()));  // what fileChecksum gives its file
   }
   BlobCache::PieceFetcher fetcher() {
     return [this](uint64_t offset, uint64_t* total) {
@@ -70,7 +66,7 @@ class FileSizeLimit {
 
 TEST(BlobCache, AWriteFailureStopsTheDownloadAndNamesTheFile) {
   test::TempDir dir("blob_cache", test::TempDir::kPerTest);
-  MemoryBlob blob(64 * kPiece, dir.file("scratch"));
+  MemoryBlob blob(64 * kPiece);
   const BlobCache cache(dir.file("cache"));
   std::string error;
   {
