@@ -27,7 +27,9 @@ for bench in $BENCHES; do
       /usr/bin/python3 "$root/scripts/merge_train_bench.py" ;;
     influence)
       log "influence_bench -> $results/influence_bench.json"
-      "$bin/ftncfm_influence/influence_bench" --threads 1 ;;
+      "$bin/ftncfm_influence/influence_bench" --threads 1
+      /usr/bin/python3 "$root/scripts/stamp_commit.py" "$results/influence_bench.json" \
+        "BENCHES=influence make bench" "$root" ;;
     distill)
       # The benchmark set's shape (9 tasks of about 5,518 training samples, D = 64 + 4 from the
       # default guide) at the default parameters (docs/distill.md, "Choosing the defaults").
@@ -35,17 +37,8 @@ for bench in $BENCHES; do
       "$bin/ftncfm_distill/distill_bench" --tasks 9 --real 5518 --dim 68 --frequencies 1024 \
         --synthetic 32 --ratio 0.05 --ratios 0.01,0.10 --real-side sampled --real-batch 256 \
         --threads 1 --runs 25 --warmup 5 --out "$results/distill_bench.json" >/dev/null
-      # What produced it (the bench knows its sizes, not the source tree's commit).
-      /usr/bin/python3 - "$results/distill_bench.json" "$(git -C "$root" rev-parse HEAD)" <<'PY'
-import json, sys
-path, commit = sys.argv[1:]
-result = json.load(open(path))
-result["commit"] = commit
-result["command"] = "BENCHES=distill make bench"
-json.dump(result, open(path + ".tmp", "w"), indent=2)
-import os
-os.replace(path + ".tmp", path)
-PY
+      /usr/bin/python3 "$root/scripts/stamp_commit.py" "$results/distill_bench.json" \
+        "BENCHES=distill make bench" "$root"
       ;;
     *)
       echo "bench.sh: unknown benchmark '$bench' (sim, train, ingest, influence, distill)" >&2

@@ -120,6 +120,8 @@ if(CATKIN_ENABLE_TESTING)
 
   # The end-to-end time budget's accounting from the stage records (issue 16, make pipeline-time).
   ftncfm_script_check(speed pipeline_time test_pipeline_time.py)
+  # Benchmarks' JSON gain the commit and command that produced them (scripts/bench.sh).
+  ftncfm_script_check(speed stamp_commit test_stamp_commit.py)
   # Each stage's growth with the data and the projection to 1 M samples (issue 16, make scaling).
   ftncfm_script_check(speed scaling test_scaling.py)
   # The guide-model influence keys over several guide seeds (issue 16 item 5).

@@ -61,21 +61,56 @@ std::vector<at::Tensor> differenceJvps(const RegressionProblem& problem, const a
   at::NoGradGuard no_grad;
   std::vector<at::Tensor> parts(vs.size());
   steps.assign(vs.size(), 0.0);
+  ParameterShift shift(problem);
   for (size_t t = 0; t < vs.size(); ++t) {
     if (at::count_nonzero(vs[t]).item<int64_t>() == 0) continue;  // J 0 = 0, no step
-    steps[t] = differenceStep(problem, vs[t], product.jvp_relative_step);
-    ParameterShift shift(problem, vs[t]);
-    shift.moveTo(steps[t]);
+    steps[t] = shift.step(vs[t], product.jvp_relative_step);
+    shift.moveTo(vs[t], steps[t]);
     parts[t] = problem.predict(idx).detach();
     if (product.jvp == GaussNewtonJvp::kCentralDifference) {
-      shift.moveTo(-steps[t]);
+      shift.moveTo(vs[t], -steps[t]);
       parts[t] = (parts[t] - problem.predict(idx)) / (2.0 * steps[t]);
     }
   }
-  return parts;
+  return parts;  // the shift's exit puts theta back
 }
 
 }  // namespace
+
+ProductGraph::ProductGraph(const RegressionProblem& problem, const at::Tensor& idx,
+                           HessianKind kind)
+    : problem_(problem), idx_(idx), kind_(kind), outputs_(problem.predict(idx)) {
+  if (kind_ == HessianKind::kExact) {
+    auto targets = problem.target(idx).to(outputs_.scalar_type());
+    auto loss = at::mse_loss(outputs_, targets);
+    loss_gradient_ = torch::autograd::grad({loss}, problem.params, {}, true, true, true);
+  }
+}
+
+at::Tensor ProductGraph::apply(const at::Tensor& v, const at::Tensor& jv, bool keep_graph) const {
+  at::Tensor hv;
+  if (kind_ == HessianKind::kGaussNewton) {
+    // Loss (1/(B k)) sum ||f - y||^2 has output Hessian 2/(B k) I: H_GN v = J^T (2/(B k)) J v,
+    // J v by forward mode (cheaper than the double-backward trick) or by differences, J^T by
+    // the shared graph.
+    const double factor = 2.0 / static_cast<double>(outputs_.numel());
+    const at::Tensor tangent =
+        jv.defined() ? jv : forwardJacobianVectorProduct(problem_, idx_, v).jv;
+    hv = flatGradient(torch::autograd::grad({outputs_}, problem_.params, {tangent * factor},
+                                            keep_graph, false, true),
+                      problem_.params);
+  } else {
+    const auto inner =
+        innerProduct(loss_gradient_, unflatten(v.to(outputs_.scalar_type()), problem_.params),
+                     outputs_.options());
+    hv = inner.requires_grad() ? flatGradient(torch::autograd::grad({inner}, problem_.params, {},
+                                                                    keep_graph, false, true),
+                                              problem_.params)
+                               : at::zeros_like(v);  // loss linear in theta: zero Hessian
+  }
+  hv = hv.detach().to(v.scalar_type());
+  return problem_.l2 != 0.0 ? hv + problem_.l2 * v : hv;
+}
 
 HessianProduct hessianProductOf(const LissaParams& params) {
   HessianProduct product(params.hessian);
@@ -122,53 +157,22 @@ std::vector<at::Tensor> hessianVectorProducts(const RegressionProblem& problem,
                                               const HessianProduct& product) {
   std::vector<at::Tensor> products;
   if (vs.empty()) return products;
-  const bool gauss_newton = product.kind == HessianKind::kGaussNewton;
-  const bool difference = gauss_newton && product.jvp != GaussNewtonJvp::kForwardMode;
+  const bool difference =
+      product.kind == HessianKind::kGaussNewton && product.jvp != GaussNewtonJvp::kForwardMode;
   std::vector<double> steps;
   std::vector<at::Tensor> differences;
   if (difference) differences = differenceJvps(problem, idx, vs, product, steps);
-  auto outputs = problem.predict(idx);
-  if (gauss_newton) {
-    // Loss (1/(B k)) sum ||f - y||^2 has output Hessian 2/(B k) I: H_GN v = J^T (2/(B k)) J v,
-    // J v by forward mode (cheaper than the double-backward trick) or by differences, J^T by
-    // the shared graph.
-    const double factor = 2.0 / static_cast<double>(outputs.numel());
-    for (size_t t = 0; t < vs.size(); ++t) {
-      at::Tensor jv;
-      if (!difference) {
-        jv = forwardJacobianVectorProduct(problem, idx, vs[t]).jv;
-      } else if (!differences[t].defined()) {
-        jv = at::zeros_like(outputs);
-      } else if (product.jvp == GaussNewtonJvp::kForwardDifference) {
-        jv = (differences[t] - outputs.detach()) / steps[t];
-      } else {
-        jv = differences[t];
-      }
-      const bool retain = t + 1 < vs.size();
-      products.push_back(flatGradient(
-          torch::autograd::grad({outputs}, problem.params, {jv * factor}, retain, false, true),
-          problem.params));
-    }
-  } else {
-    auto targets = problem.target(idx).to(outputs.scalar_type());
-    auto loss = at::mse_loss(outputs, targets);
-    auto grads = torch::autograd::grad({loss}, problem.params, {}, true, true, true);
-    for (size_t t = 0; t < vs.size(); ++t) {
-      const auto inner = innerProduct(
-          grads, unflatten(vs[t].to(outputs.scalar_type()), problem.params), outputs.options());
-      if (inner.requires_grad()) {
-        const bool retain = t + 1 < vs.size();
-        products.push_back(
-            flatGradient(torch::autograd::grad({inner}, problem.params, {}, retain, false, true),
-                         problem.params));
-      } else {
-        products.push_back(at::zeros_like(vs[t]));  // loss linear in theta: zero Hessian
-      }
-    }
-  }
+  const ProductGraph graph(problem, idx, product.kind);
   for (size_t t = 0; t < vs.size(); ++t) {
-    products[t] = products[t].detach().to(vs[t].scalar_type());
-    if (problem.l2 != 0.0) products[t] = products[t] + problem.l2 * vs[t];
+    at::Tensor jv;  // undefined: forward mode, taken by the graph
+    if (difference && !differences[t].defined()) {
+      jv = at::zeros_like(graph.outputs());  // v = 0
+    } else if (difference && product.jvp == GaussNewtonJvp::kForwardDifference) {
+      jv = (differences[t] - graph.outputs().detach()) / steps[t];
+    } else if (difference) {
+      jv = differences[t];  // central: already the quotient
+    }
+    products.push_back(graph.apply(vs[t], jv, /*keep_graph=*/t + 1 < vs.size()));
   }
   return products;
 }
@@ -185,9 +189,11 @@ PowerIterationResult powerIteration(const RegressionProblem& problem, const at::
     throw std::invalid_argument("power_iteration: max_iterations must be > 0");
   PowerIterationResult result;
   auto v = randomUnitVector(parameterCount(problem), seed, problem.params[0].options());
+  // The samples stay fixed: one graph serves every step.
+  const ProductGraph graph(problem, idx, kind);
   double previous = 0.0;
   for (int64_t it = 1; it <= max_iterations; ++it) {
-    auto w = hessianVectorProduct(problem, idx, v, kind) - shift * v;
+    auto w = graph.apply(v, {}, /*keep_graph=*/true) - shift * v;
     const double rayleigh = at::dot(v, w).item<double>();
     const double norm = w.norm().item<double>();
     if (!std::isfinite(rayleigh) || !std::isfinite(norm)) {
@@ -221,8 +227,9 @@ SpectrumEstimate estimateSpectrum(const RegressionProblem& problem, const at::Te
   std::vector<at::Tensor> basis;
   std::vector<double> alpha, beta;
   auto q = randomUnitVector(parameterCount(problem), seed, float_options).to(at::kDouble);
+  const ProductGraph graph(problem, idx, kind);  // fixed samples: one graph for every step
   for (int64_t j = 0; j < steps; ++j) {
-    auto w = hessianVectorProduct(problem, idx, q.to(float_options), kind).to(at::kDouble);
+    auto w = graph.apply(q.to(float_options), {}, /*keep_graph=*/true).to(at::kDouble);
     const double a = at::dot(w, q).item<double>();
     if (!std::isfinite(a) || !at::isfinite(w).all().item<bool>()) {
       throw NonFiniteError(

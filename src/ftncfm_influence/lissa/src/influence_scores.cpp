@@ -28,9 +28,9 @@ std::vector<double> directionalDerivatives(const RegressionProblem& problem,
   if (difference && at::count_nonzero(direction).item<int64_t>() == 0) {
     return std::vector<double>(indices.size(), 0.0);  // no step along a zero direction
   }
-  const double step = difference ? differenceStep(problem, direction, options.relative_step) : 0.0;
   std::unique_ptr<ParameterShift> shift;
-  if (difference) shift = std::make_unique<ParameterShift>(problem, direction);
+  if (difference) shift = std::make_unique<ParameterShift>(problem);
+  const double step = difference ? shift->step(direction, options.relative_step) : 0.0;
   for (int64_t begin = 0; begin < n; begin += options.chunk_size) {
     const int64_t end = std::min(n, begin + options.chunk_size);
     auto idx = indexTensor(std::vector<int64_t>(indices.begin() + begin, indices.begin() + end));
@@ -45,9 +45,9 @@ std::vector<double> directionalDerivatives(const RegressionProblem& problem,
       jv = forward.jv;
     } else {
       at::NoGradGuard no_grad;
-      shift->moveTo(+step);
+      shift->moveTo(direction, +step);
       const auto plus = problem.predict(idx).to(at::kDouble);
-      shift->moveTo(-step);
+      shift->moveTo(direction, -step);
       const auto minus = problem.predict(idx).to(at::kDouble);
       // The midpoint stands in for f(theta): the same O(h^2) as the difference, one pass fewer.
       outputs = (plus + minus) * 0.5;

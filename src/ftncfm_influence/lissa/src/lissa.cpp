@@ -148,7 +148,10 @@ std::vector<LissaResult> lissaInverseHvps(const RegressionProblem& problem,
                            "of the validation samples");
     }
   }
-  const LissaResult resolved = resolveLissaScale(problem, train_indices, params);
+  const auto scale_start = std::chrono::steady_clock::now();
+  LissaResult resolved = resolveLissaScale(problem, train_indices, params);
+  resolved.scale_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - scale_start).count();
   std::vector<LissaResult> results(vs.size(), resolved);
   auto pool = training_pool(problem, train_indices);
   std::mt19937_64 rng(params.seed);
@@ -172,7 +175,9 @@ std::vector<LissaResult> lissaInverseHvps(const RegressionProblem& problem,
         auto next = vd[t] + keep * h[t] - products[t] / r.scale;
         const double residual = (next - h[t]).norm().item<double>();
         residuals[t].push_back(residual);
-        if (!std::isfinite(residual) || !at::isfinite(next).all().item<bool>()) {
+        // h is finite (checked at the last step, v at the start), so any NaN/Inf in next makes
+        // the residual's norm non-finite: that one scalar stands for a scan of next.
+        if (!std::isfinite(residual)) {
           r.residuals.push_back(residuals[t]);
           throw NonFiniteError("lissa: NaN/Inf at step " + std::to_string(j) + " of repeat " +
                                std::to_string(rep) + (vs.size() == 1 ? "" : " for " + name(t)) +

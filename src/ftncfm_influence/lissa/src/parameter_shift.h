@@ -10,17 +10,26 @@
 
 namespace ftncfm::influence {
 
-// problem.params moved to theta + t u by moveTo(t), theta restored (a copy, not t = 0) on exit.
+// problem.params moved to theta + t u by moveTo(u, t), theta restored (a copy, not t = 0) on
+// exit. One shift serves any number of directions: theta is saved (and its norm taken) once.
 class ParameterShift {
  public:
-  ParameterShift(const RegressionProblem& problem, const at::Tensor& u)
+  explicit ParameterShift(const RegressionProblem& problem)
       : params_(problem.params),
         theta_(flatten(problem.params).detach().clone()),
-        u_(u.detach().to(theta_.scalar_type())) {}
+        theta_norm_(theta_.to(at::kDouble).norm().item<double>()) {}
   ~ParameterShift() { load(theta_); }
   ParameterShift(const ParameterShift&) = delete;
   ParameterShift& operator=(const ParameterShift&) = delete;
-  void moveTo(double t) { load(theta_ + t * u_); }
+  void moveTo(const at::Tensor& u, double t) {
+    load(theta_ + t * u.detach().to(theta_.scalar_type()));
+  }
+  // h with h ||u|| = relative_step x ||theta||: the step moves the parameters by a fixed fraction
+  // of their scale whatever the length of u (||theta|| = 0: a unit scale). u must not be zero.
+  double step(const at::Tensor& u, double relative_step) const {
+    const double u_norm = u.detach().to(at::kDouble).norm().item<double>();
+    return relative_step * (theta_norm_ > 0.0 ? theta_norm_ : 1.0) / u_norm;
+  }
 
  private:
   void load(const at::Tensor& flat) {
@@ -29,16 +38,8 @@ class ParameterShift {
     for (size_t i = 0; i < parts.size(); ++i) params_[i].copy_(parts[i]);
   }
   std::vector<at::Tensor> params_;
-  at::Tensor theta_, u_;
+  at::Tensor theta_;
+  double theta_norm_;
 };
-
-// h with h ||u|| = relative_step x ||theta||: the step moves the parameters by a fixed fraction of
-// their scale whatever the length of u (||theta|| = 0: a unit scale). u must not be zero.
-inline double differenceStep(const RegressionProblem& problem, const at::Tensor& u,
-                             double relative_step) {
-  const double theta_norm = flatten(problem.params).detach().to(at::kDouble).norm().item<double>();
-  const double u_norm = u.detach().to(at::kDouble).norm().item<double>();
-  return relative_step * (theta_norm > 0.0 ? theta_norm : 1.0) / u_norm;
-}
 
 }  // namespace ftncfm::influence

@@ -67,6 +67,23 @@ TEST(HessianVector, RidgeTermEntersAsL2TimesIdentity) {
   }
 }
 
+TEST(HessianVector, KeptGraphGivesTheSameBitsAsAFreshOne) {
+  // The power iteration and Lanczos reuse one graph on their fixed probe; every product must be
+  // the one a fresh graph gives, bit for bit, or the scale (hence the system solved) would move.
+  for (const auto& s : {trainedMlp(), conv_net()}) {
+    auto idx = fi::indexTensor(s.train);
+    for (auto kind : {fi::HessianKind::kGaussNewton, fi::HessianKind::kExact}) {
+      const fi::ProductGraph graph(s.problem, idx, kind);
+      for (int k = 0; k < 3; ++k) {
+        const auto v = at::randn({fi::parameterCount(s.problem)});
+        const auto kept = graph.apply(v, {}, /*keep_graph=*/true);
+        EXPECT_TRUE(at::equal(kept, fi::hessianVectorProduct(s.problem, idx, v, kind)))
+            << fi::hessianKindName(kind) << " product " << k;
+      }
+    }
+  }
+}
+
 TEST(PowerIteration, FindsLambdaMaxAndShiftedEnd) {
   const auto s = trainedMlp();
   auto idx = fi::indexTensor(s.train);
@@ -182,6 +199,16 @@ TEST(Lissa, NanInputGivesClearError) {
     FAIL() << "expected NonFiniteError";
   } catch (const fi::NonFiniteError& e) {
     EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos) << e.what();
+  }
+  // The scale given, no power iteration runs: the recursion's own check must name the step.
+  p.scale = 10.0;
+  try {
+    fi::lissaInverseHvp(bad_train.problem, fi::meanLossGradient(s.problem, s.validation), s.train,
+                        p);
+    FAIL() << "expected NonFiniteError from the recursion";
+  } catch (const fi::NonFiniteError& e) {
+    EXPECT_NE(std::string(e.what()).find("NaN/Inf at step 1 of repeat 0"), std::string::npos)
+        << e.what();
   }
 }
 

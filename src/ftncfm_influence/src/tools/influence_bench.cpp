@@ -494,6 +494,8 @@ int main(int argc, char** argv) {
                     {"epochs", seconds / epoch_seconds},
                     {"runs", times},
                     {"scale", solved.front().scale},
+                    // The last round's: the power iteration inside the solve's seconds.
+                    {"scale_seconds", solved.front().scale_seconds},
                     {"cosine_vs_forward_mode", cosines},
                     {"min_cosine_vs_forward_mode", min_cosine}};
       if (jvp != fi::GaussNewtonJvp::kForwardMode) {

@@ -35,6 +35,28 @@ std::vector<at::Tensor> hessianVectorProducts(const RegressionProblem& problem,
                                               const std::vector<at::Tensor>& vs,
                                               const HessianProduct& product);
 
+// The graph that H v is taken through on fixed samples: the outputs (Gauss-Newton) and, for the
+// exact Hessian, the loss gradient built with create_graph. Built once and kept, it serves many
+// products on the same samples (power iteration, Lanczos): each then costs one JVP and one
+// backward instead of a new forward as well. Each product is bitwise equal to
+// hessianVectorProduct(problem, idx, v, kind) (the same kernels on the same values). The
+// parameters must not change while it lives (a difference JVP moves them: take it first).
+class ProductGraph {
+ public:
+  ProductGraph(const RegressionProblem& problem, const at::Tensor& idx, HessianKind kind);
+  // H v, detached. jv: J v for Gauss-Newton when the caller has it (a difference JVP);
+  // undefined = forward mode. keep_graph = false frees the graph (the last product).
+  at::Tensor apply(const at::Tensor& v, const at::Tensor& jv, bool keep_graph) const;
+  const at::Tensor& outputs() const { return outputs_; }
+
+ private:
+  const RegressionProblem& problem_;
+  at::Tensor idx_;
+  HessianKind kind_;
+  at::Tensor outputs_;
+  std::vector<at::Tensor> loss_gradient_;
+};
+
 struct OutputsAndTangent {
   at::Tensor outputs;  // F = predict(idx), detached
   at::Tensor jv;       // [B, k]: J v, detached

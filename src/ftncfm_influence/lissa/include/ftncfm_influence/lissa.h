@@ -23,6 +23,7 @@ struct LissaResult {
   double lambda_min = 0.0;
   std::vector<std::vector<double>> residuals;  // per repeat, ||h_j - h_{j-1}|| per step j = 1..J
   double seconds = 0.0;
+  double scale_seconds = 0.0;  // of seconds, the part spent resolving the scale (power iteration)
 };
 
 // The scale and the damping of params for problem (auto scale / raised damping resolved); throws
