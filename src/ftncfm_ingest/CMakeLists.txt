@@ -23,6 +23,7 @@ catkin_package(
 add_library(ftncfm_ingest
   src/bag_ingest.cpp
   src/bag_paths.cpp
+  src/rosbag_messages.cpp
   src/serialized_bounds.cpp
   src/message_definition.cpp
   src/numeric_field_reader.cpp

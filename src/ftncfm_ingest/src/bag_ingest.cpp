@@ -28,6 +28,7 @@
 #include "ftncfm_ingest/numeric_field_reader.h"
 #include "ftncfm_ingest/task_resolver.h"
 #include "ftncfm_ingest/validation_split.h"
+#include "rosbag_messages.h"
 #include "serialized_bounds.h"
 
 namespace ftncfm::ingest {
@@ -208,8 +209,9 @@ class BagIngestor {
   Context& c_;
   const IngestParams& p_;
   std::string path_, name_;
+  RosbagMessages rosbag_messages_;  // before bag_: outlives it, so its close is captured too
   rosbag::Bag bag_;
-  std::map<std::string, std::string> types_;  // topic -> datatype, as recorded
+  std::map<std::string, std::string> types_;           // topic -> datatype, as recorded
   std::map<std::string, std::string> definitions_;     // topic -> message definition text
   std::map<std::string, NumericFieldReader> readers_;  // topics decoded by path (state, action)
   std::string fallback_instruction_;  // for episodes without one: mapping file, else parameter
@@ -233,7 +235,7 @@ void BagIngestor::open() {
     fail("", -1,
          std::string("cannot read the bag (truncated, unindexed or not a bag; `rosbag reindex` "
                      "repairs an unindexed one): ") +
-             e.what());
+             e.what() + rosbag_messages_.takeAsSuffix());
   }
 }
 
@@ -257,9 +259,9 @@ void BagIngestor::resolveTopics() {
   }
   const auto addReader = [&](const std::string& topic, const std::vector<std::string>& paths) {
     try {
-      readers_.emplace(topic, NumericFieldReader(
-                                  MessageDefinition(types_.at(topic), definitions_.at(topic)),
-                                  paths));
+      readers_.emplace(
+          topic,
+          NumericFieldReader(MessageDefinition(types_.at(topic), definitions_.at(topic)), paths));
     } catch (const std::invalid_argument& e) {
       fail(topic, -1, e.what());
     }
@@ -307,8 +309,7 @@ void BagIngestor::resolveTopics() {
     roles_[p_.action_topic] = Role::kAction;
   }
   const auto mapped = c_.instruction_mapping.find(name_);
-  fallback_instruction_ =
-      mapped != c_.instruction_mapping.end() ? mapped->second : p_.instruction;
+  fallback_instruction_ = mapped != c_.instruction_mapping.end() ? mapped->second : p_.instruction;
   const std::set<std::string> text{"std_msgs/String"};
   if (has(p_.instruction_topic)) {
     requireType(p_.instruction_topic, text);
@@ -316,7 +317,8 @@ void BagIngestor::resolveTopics() {
   } else if (fallback_instruction_.empty()) {
     fail(p_.instruction_topic, -1,
          "missing topic: no instruction (std_msgs/String) recorded; give one with the "
-         "instruction parameter or an instruction_mapping_file entry for '" + name_ + "'");
+         "instruction parameter or an instruction_mapping_file entry for '" +
+             name_ + "'");
   }
   if (has(p_.task_topic)) {
     requireType(p_.task_topic, text);
@@ -397,9 +399,14 @@ void BagIngestor::run() {
       }
     }
   } catch (const rosbag::BagException& e) {
-    fail("", -1, std::string("cannot read the bag (truncated or corrupt?): ") + e.what());
+    fail("", -1,
+         std::string("cannot read the bag (truncated or corrupt?): ") + e.what() +
+             rosbag_messages_.takeAsSuffix());
   }
   if (ep_) finishEpisode();
+  for (const auto& line : rosbag_messages_.take()) {
+    c_.report.warnings.push_back("bag '" + path_ + "': rosbag: " + line);
+  }
   c_.report.bags_read++;
   c_.report.bytes_read += file_bytes_;
   c_.progress.bytes_done = bytes_before_ + file_bytes_;
@@ -508,9 +515,8 @@ std::vector<std::string> BagIngestor::selectedJoints() const {
   return c_.dataset.state_names;  // empty until the first episode fixed them
 }
 
-
-void BagIngestor::addJointPosition(const std::string& topic, size_t place,
-                                   const std::string& name, double position, int64_t stamp) {
+void BagIngestor::addJointPosition(const std::string& topic, size_t place, const std::string& name,
+                                   double position, int64_t stamp) {
   const std::vector<std::string> selected = selectedJoints();
   const auto& derived = p_.derived_action_joints;
   const bool wanted = selected.empty() ||
@@ -527,10 +533,9 @@ void BagIngestor::addJointPosition(const std::string& topic, size_t place,
     streams.joint_rank[name] = {topicRank(topic), place};
     const auto rank = [&](const std::string& j) { return streams.joint_rank.at(j); };
     auto& order = streams.joint_order;
-    order.insert(std::upper_bound(order.begin(), order.end(), name,
-                                  [&](const std::string& a, const std::string& b) {
-                                    return rank(a) < rank(b);
-                                  }),
+    order.insert(std::upper_bound(
+                     order.begin(), order.end(), name,
+                     [&](const std::string& a, const std::string& b) { return rank(a) < rank(b); }),
                  name);
   }
   it->second.push(stamp, position);
@@ -774,7 +779,15 @@ IngestResult ingestBags(const IngestParams& params, const IngestProgressCallback
   std::map<std::string, std::string> stems;
   for (const auto& path : params.bag_paths) {
     std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw IngestError(path, "", -1, "bag file does not exist");
+    if (fs::is_directory(path, ec)) {
+      throw IngestError(path, "", -1,
+                        "is a folder, not a bag file (give its bags, or the folder to "
+                        "ftncfm_ingest or ingest_node, which take every *.bag in it)");
+    }
+    if (!fs::exists(path, ec)) throw IngestError(path, "", -1, "bag file does not exist");
+    if (!fs::is_regular_file(path, ec)) {
+      throw IngestError(path, "", -1, "is not a regular file (a bag is read by seeking)");
+    }
     const std::string stem = fs::path(path).stem().string();
     if (!stems.emplace(stem, path).second) {
       throw std::invalid_argument("bags '" + stems[stem] + "' and '" + path +
@@ -785,8 +798,7 @@ IngestResult ingestBags(const IngestParams& params, const IngestProgressCallback
   progress.bags_total = params.bag_paths.size();
   Dataset& d = result.dataset;
   d.control_rate_hz = params.action_rate_hz;
-  Context context{params, tasks, d, result.report, progress, callback, cancel,
-                  instruction_mapping};
+  Context context{params, tasks, d, result.report, progress, callback, cancel, instruction_mapping};
   for (const auto& path : params.bag_paths) {
     const size_t samples_before = d.samples.size();
     const size_t kept_before = result.report.episodes_kept;
@@ -804,6 +816,8 @@ IngestResult ingestBags(const IngestParams& params, const IngestProgressCallback
       result.report.episodes_kept = kept_before;
       result.report.samples = samples_before;
       result.report.skipped.push_back({stem, "*", e.what()});
+      result.report.bags_read++;  // read, found bad: the summary counts it with its bytes
+      result.report.bytes_read += fs::file_size(path);
       progress.bytes_done = bytes_before + fs::file_size(path);
       progress.samples = d.samples.size();
     }
@@ -811,10 +825,19 @@ IngestResult ingestBags(const IngestParams& params, const IngestProgressCallback
     progress.bags_done++;
     if (callback) callback(progress);
   }
+  result.report.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (d.samples.empty()) {
-    std::string why = result.report.skipped.empty()
-                          ? ""
-                          : ": first reason: " + result.report.skipped.front().reason;
+    // Every reason, not only the first: each bag may be bad in its own way.
+    constexpr size_t kReasonsShown = 8;
+    std::string why;
+    const auto& skipped = result.report.skipped;
+    for (size_t i = 0; i < skipped.size() && i < kReasonsShown; ++i) {
+      why += "\n  skipped " + skipped[i].bag + "/" + skipped[i].episode + ": " + skipped[i].reason;
+    }
+    if (skipped.size() > kReasonsShown) {
+      why += "\n  and " + std::to_string(skipped.size() - kReasonsShown) + " more skipped";
+    }
     throw IngestError("", "", -1, "no samples: " + result.report.summary() + why);
   }
   splitValidationEpisodes(d, params.validation_fraction, params.seed);

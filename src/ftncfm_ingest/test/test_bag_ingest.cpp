@@ -1,5 +1,7 @@
 // Ingest of real rosbag files that each test writes itself (SyntheticBagWriter).
+#include <console_bridge/console.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -521,9 +523,62 @@ TEST_F(BagIngestTest, BadBagsFailOrAreSkipped) {
   ASSERT_EQ(r.report.skipped.size(), 3u);
   EXPECT_EQ(r.report.skipped[0].bag, "empty");
   EXPECT_EQ(r.report.skipped[0].episode, "*");
-  // Nothing usable at all is still an error.
+  // Nothing usable at all is still an error: it counts the bags it read and gives every reason
+  // (it said "0 bags, 0 MB in 0 s" and the first reason only).
   params_.bag_paths = {empty, unindexed};
-  EXPECT_NE(ingestError().find("no samples"), std::string::npos);
+  error = ingestError();
+  EXPECT_EQ(error.rfind("no samples: 2 bags, 0 episodes (0 kept, 2 skipped as bad, ", 0), 0u)
+      << error;
+  EXPECT_EQ(error.find(" 0 MB in 0 s"), std::string::npos) << error;
+  EXPECT_NE(error.find("\n  skipped empty/*: bag '" + empty + "': the bag is empty (no messages)"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("\n  skipped unindexed/*: bag '" + unindexed + "': cannot read the bag"),
+            std::string::npos)
+      << error;
+}
+
+// Issue 15: a folder was "bag file does not exist"; the library says what it is (the command and
+// the node expand a folder into its bags before they get here).
+TEST_F(BagIngestTest, AFolderOrAFifoIsNamedForWhatItIs) {
+  params_.bag_paths = {dir_.string()};
+  EXPECT_EQ(ingestError(), "bag '" + dir_.string() +
+                               "': is a folder, not a bag file (give its bags, or the folder to "
+                               "ftncfm_ingest or ingest_node, which take every *.bag in it)");
+  const std::string fifo = (dir_ / "pipe.bag").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  params_.bag_paths = {fifo};
+  EXPECT_EQ(ingestError(), "bag '" + fifo + "': is not a regular file (a bag is read by seeking)");
+}
+
+// Issue 15: a corrupt connection header printed two bare console_bridge lines ("Error: Received
+// an invalid TCPROS header ... at line 89 in header.cpp") before the error naming the bag. Now
+// their text is in that error and nothing else is printed.
+TEST_F(BagIngestTest, ACorruptConnectionHeaderIsOneErrorCarryingRosbagsReason) {
+  const std::string path = bag("bad_header", {SyntheticEpisode{}});
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // The index's last connection record: its header field before "type=" gets an absurd length.
+  const size_t field = bytes.rfind("type=");
+  ASSERT_NE(field, std::string::npos);
+  for (int i = 1; i <= 4; ++i) bytes[field - static_cast<size_t>(i)] = i == 1 ? 0x7f : '\xff';
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  testing::internal::CaptureStderr();
+  const std::string error = ingestError();
+  const std::string printed = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(error, "bag '" + path +
+                       "': cannot read the bag (truncated, unindexed or not a bag; `rosbag "
+                       "reindex` repairs an unindexed one): Error reading connection header "
+                       "(rosbag: Received an invalid TCPROS header. Each element must be "
+                       "prepended by a 4-byte length.)");
+  EXPECT_EQ(printed, "");
+  // The capture ends with the ingest: console_bridge prints again afterwards.
+  testing::internal::CaptureStderr();
+  CONSOLE_BRIDGE_logError("after the ingest");
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("after the ingest"), std::string::npos);
 }
 
 }  // namespace
@@ -639,8 +694,8 @@ TEST_F(BagIngestTest, InstructionFromAParameterOrAPerBagMappingFileWhenTheBagHas
     ingestBags(params_);
     ADD_FAILURE() << "a bad mapping file was accepted";
   } catch (const std::runtime_error& error) {
-    EXPECT_EQ(std::string(error.what()),
-              "instruction mapping file '" + mapping + "': the value of 'a' is not a non-empty string");
+    EXPECT_EQ(std::string(error.what()), "instruction mapping file '" + mapping +
+                                             "': the value of 'a' is not a non-empty string");
   }
 }
 

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -167,6 +168,47 @@ TEST_F(IngestCliTest, KilledMidIngestTheSameCommandGivesTheSameCache) {
   EXPECT_EQ(bytesOf(cache), bytesOf(whole));
 }
 
+// Issue 15: a folder was refused as "bag file does not exist", and with every bag skipped the
+// error was glued to the progress line. A folder now stands for its bags (the same cache as
+// naming them), and the error starts a line of its own, every bag's reason under it.
+TEST_F(IngestCliTest, AFolderStandsForItsBagsAndAFailureStartsALineOfItsOwn) {
+  // The folder's bags in name order (episode0, episode1, episode10, ...), named one by one.
+  std::vector<std::string> sorted = bags_;
+  std::sort(sorted.begin(), sorted.end());
+  const std::string listed = dir_->file("listed/data.ftds");
+  std::string listed_command = std::string(INGEST_CLI) + " -o " + listed;
+  for (const auto& bag : sorted) listed_command += " " + bag;
+  const std::string log = dir_->file("folder.log");
+  ASSERT_EQ(std::system((listed_command + " > " + log + " 2>&1").c_str()), 0) << bytesOf(log);
+  const std::string from_folder = dir_->file("folder/data.ftds");
+  const std::string command = std::string(INGEST_CLI) + " -o " + from_folder + " " +
+                              dir_->file("bags") + " > " + log + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << bytesOf(log);
+  EXPECT_TRUE(bytesOf(from_folder) == bytesOf(listed)) << "the folder's cache differs";
+
+  fs::create_directories(dir_->file("bad"));
+  for (const std::string name : {"a", "b"})
+    std::ofstream(dir_->file("bad/" + name + ".bag")) << "x";
+  const std::string failed = dir_->file("failed.log");
+  const std::string bad_command = std::string(INGEST_CLI) + " -o " + dir_->file("bad.ftds") +
+                                  " --on_bad_episode skip " + dir_->file("bad") + " > " + failed +
+                                  " 2>&1";
+  const int raw = std::system(bad_command.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 1);
+  const std::string text = bytesOf(failed);
+  EXPECT_NE(text.find(" MB \nftncfm_ingest: no samples: 2 bags, 0 episodes (0 kept, 2 skipped"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\n  skipped a/*: bag '" + dir_->file("bad/a.bag") + "': cannot read"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\n  skipped b/*: bag '" + dir_->file("bad/b.bag") + "': cannot read"),
+            std::string::npos)
+      << text;
+  EXPECT_FALSE(fs::exists(dir_->file("bad.ftds")));
+}
+
 // The node's goals and its run-once mode go through ingestToCache: a cache_path that cannot be
 // written is refused naming it before any bag is opened (here the bags do not even exist).
 // ingest_bench makes its bag folder (`make bench`'s default /tmp/ftncfm_bench did not exist on a
@@ -176,9 +218,10 @@ TEST(IngestBench, MakesItsBagFolderAndNamesOneItCannotMake) {
   test::TempDir tmp("ingest_bench_dir", test::TempDir::kPerTest);
   const auto run = [&](const std::string& dir, const std::string& out) {
     const std::string log = tmp.file("bench.log");
-    const std::string command = std::string(INGEST_BENCH) +
-                                " --sizes 0.002 --compressed-sizes 0 --width 32 --height 24 --dir '" +
-                                dir + "' --out '" + out + "' > '" + log + "' 2>&1";
+    const std::string command =
+        std::string(INGEST_BENCH) +
+        " --sizes 0.002 --compressed-sizes 0 --width 32 --height 24 --dir '" + dir + "' --out '" +
+        out + "' > '" + log + "' 2>&1";
     const int raw = std::system(command.c_str());
     return std::pair{WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw), bytesOf(log)};
   };
@@ -191,8 +234,9 @@ TEST(IngestBench, MakesItsBagFolderAndNamesOneItCannotMake) {
   std::ofstream(tmp.file("a_file")) << "x";
   const auto [refused, reason] = run(tmp.file("a_file/bags"), tmp.file("other.json"));
   EXPECT_EQ(refused, 1) << reason;
-  EXPECT_NE(reason.find("ingest_bench: cannot make the bag folder --dir " + tmp.file("a_file/bags")),
-            std::string::npos)
+  EXPECT_NE(
+      reason.find("ingest_bench: cannot make the bag folder --dir " + tmp.file("a_file/bags")),
+      std::string::npos)
       << reason;
   EXPECT_FALSE(fs::exists(tmp.file("other.json")));
 }
