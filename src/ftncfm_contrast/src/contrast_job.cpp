@@ -21,6 +21,7 @@
 #include "ftncfm_contrast/parse_json.h"
 #include "ftncfm_contrast/scene_rebuild.h"
 #include "ftncfm_core/checksum.h"
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_influence/influence_engine.h"
 #include "ftncfm_sim/seeded_random.h"
 
@@ -403,6 +404,9 @@ influence::InfluenceResults ContrastJob::run(const ProgressSink& progress,
   if (!m.has_records) {
     throw std::invalid_argument("no stage-1 records: influence_path is not set and none were given");
   }
+  // Past a file-size limit the journal's write fails naming it, instead of SIGXFSZ killing the
+  // process without a word (the CLI and the node alike; training and stage 3 do the same).
+  reportFileSizeLimitAsError();
   const auto start = Clock::now();
   const Dataset& data = m.data();
   m.stats = ContrastStats();

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -14,6 +15,7 @@
 
 #include "contrast_fixture.h"
 #include "ftncfm_contrast/contrast_job.h"
+#include "ftncfm_core/test_support/file_size_limit.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_influence/influence_engine.h"
 
@@ -80,17 +82,20 @@ TEST_F(ContrastJobTest, EveryEliteGetsASceneCounterexampleAndTheSpecWeights) {
     EXPECT_NEAR(row.score_i, engine.score({row.sample_index}, g, 1).front(),
                 1e-9 * (1 + std::abs(row.score_i)));
     const double factor = 1.0 + std::tanh(1.0 * row.delta);
-    EXPECT_NEAR(row.refined_weight, before.base_score * factor, 1e-12 * (1 + std::abs(row.refined_weight)));
+    EXPECT_NEAR(row.refined_weight, before.base_score * factor,
+                1e-12 * (1 + std::abs(row.refined_weight)));
     EXPECT_GE(factor, 0.0);
     EXPECT_LE(factor, 2.0);
-    EXPECT_NE(row.score_i, row.score_contrast) << "the counterexample changed nothing the guide sees";
+    EXPECT_NE(row.score_i, row.score_contrast)
+        << "the counterexample changed nothing the guide sees";
   }
   for (const auto& [task, sum] : probability_sum) EXPECT_NEAR(sum, 1.0, 1e-9) << task;
   // sigma is the RMS of the differences, so the deltas have RMS 1.
   double squares = 0;
   size_t refined_elites = 0;
   for (const auto& row : refined.records) {
-    if (row.elite && !row.counterexample_template.empty()) squares += row.delta * row.delta, ++refined_elites;
+    if (row.elite && !row.counterexample_template.empty())
+      squares += row.delta * row.delta, ++refined_elites;
   }
   ASSERT_GT(refined_elites, 0u);
   EXPECT_NEAR(std::sqrt(squares / refined_elites), 1.0, 1e-9);
@@ -197,6 +202,46 @@ TEST_F(ContrastJobTest, AnInterruptedRunResumesFromItsJournalToTheSameRecords) {
   ContrastJob second(other);
   second.run({}, never);
   EXPECT_EQ(second.stats().restored, 0u);
+}
+
+// Issue 15 item 6, disk full on an output: past a file-size limit the journal's write fails with
+// an error naming it (SIGXFSZ, left at its default here as in a fresh process, killed the run
+// without a word before the job ignored it), and the same job without the limit resumes from
+// the lines that were written, to the records of an uninterrupted run.
+TEST_F(ContrastJobTest, AFileSizeLimitIsAnErrorNamingTheJournalAndTheRunResumes) {
+  ContrastJobParams p = params();
+  p.output_path = tmp_->file("limited/refined.json");
+  CancelToken never;
+  influence::InfluenceResults uninterrupted;
+  {
+    ContrastJobParams q = p;
+    q.output_path.clear();
+    uninterrupted = ContrastJob(q).run({}, never);
+  }
+  std::signal(SIGXFSZ, SIG_DFL);
+  std::string error;
+  {
+    ContrastJob job(p);
+    ftncfm::test::FileSizeLimit limit(1500);
+    ASSERT_TRUE(limit.ok());
+    try {
+      job.run({}, never);
+    } catch (const std::runtime_error& e) {
+      error = e.what();
+    }
+  }
+  EXPECT_EQ(error.rfind("cannot write the ", 0), 0u) << error;
+  EXPECT_NE(error.find("'" + p.output_path + ".journal': File too large"), std::string::npos)
+      << error;
+  const auto kept = std::filesystem::file_size(p.output_path + ".journal");
+  EXPECT_LE(kept, 1500u);
+  ContrastJob resumed(p);
+  const auto records = resumed.run({}, never);
+  EXPECT_GT(resumed.stats().restored, 0u);
+  ASSERT_EQ(records.records.size(), uninterrupted.records.size());
+  for (size_t r = 0; r < records.records.size(); ++r) {
+    EXPECT_EQ(records.records[r].refined_weight, uninterrupted.records[r].refined_weight) << r;
+  }
 }
 
 TEST_F(ContrastJobTest, LanguageSwapsWhenForcedKeepTheImage) {

@@ -4,7 +4,6 @@
 #include "ftncfm_core/blob_cache.h"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "ftncfm_core/job_files.h"
+#include "ftncfm_core/test_support/file_size_limit.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 
 namespace ftncfm {
@@ -46,31 +46,14 @@ size_t filesIn(const std::string& dir) {
   return static_cast<size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
 
-// The soft file-size limit of this process for one scope (SIGXFSZ ignored, as the nodes do).
-class FileSizeLimit {
- public:
-  explicit FileSizeLimit(rlim_t bytes) {
-    reportFileSizeLimitAsError();
-    ::getrlimit(RLIMIT_FSIZE, &saved_);
-    rlimit limited = saved_;
-    limited.rlim_cur = bytes;
-    ok_ = ::setrlimit(RLIMIT_FSIZE, &limited) == 0;
-  }
-  ~FileSizeLimit() { ::setrlimit(RLIMIT_FSIZE, &saved_); }
-  bool ok() const { return ok_; }
-
- private:
-  rlimit saved_{};
-  bool ok_ = false;
-};
-
 TEST(BlobCache, AWriteFailureStopsTheDownloadAndNamesTheFile) {
   test::TempDir dir("blob_cache", test::TempDir::kPerTest);
   MemoryBlob blob(64 * kPiece);
   const BlobCache cache(dir.file("cache"));
   std::string error;
   {
-    FileSizeLimit limit(2 * kPiece);
+    reportFileSizeLimitAsError();  // as the worker node does (BlobCache itself does not)
+    test::FileSizeLimit limit(2 * kPiece);
     ASSERT_TRUE(limit.ok());
     try {
       cache.ensure(blob.checksum, blob.bytes.size(), blob.fetcher());

@@ -16,13 +16,15 @@
 
 #include "ftncfm_contrast/contrast_job.h"
 #include "ftncfm_contrast/contrast_params.h"
+#include "ftncfm_core/job_files.h"
 #include "ftncfm_influence/influence_results.h"
 
 namespace {
 
 using ftncfm::contrast::ContrastJobParams;
 
-const char* kUsage = R"(usage: ftncfm_contrast --dataset-path CACHE --model-path GUIDE --influence FILE
+const char* kUsage =
+    R"(usage: ftncfm_contrast --dataset-path CACHE --model-path GUIDE --influence FILE
                        --output-path OUT [options]
 
 Stage 2 of FT-NCFM (docs/counterexamples.md): for every elite of the stage-1 results FILE, a
@@ -111,10 +113,9 @@ Command parse(int argc, char** argv) {
   return c;
 }
 
+// Whole or not at all, the previous file kept on a failure (a full disk, a file-size limit).
 void writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text << "\n";
-  if (!out) throw std::runtime_error("cannot write " + path);
+  ftncfm::writeFileAtomically(path, text + "\n");
 }
 
 }  // namespace
@@ -128,7 +129,8 @@ int main(int argc, char** argv) {
     ftncfm::CancelToken never;
     const auto progress = [](const ftncfm::Progress& p) {
       std::cerr << "\r" << p.stage << " " << p.done << "/" << p.total;
-      if (p.eta_seconds >= 0) std::cerr << " eta " << std::fixed << std::setprecision(0) << p.eta_seconds << " s";
+      if (p.eta_seconds >= 0)
+        std::cerr << " eta " << std::fixed << std::setprecision(0) << p.eta_seconds << " s";
       std::cerr << "   " << std::flush;
     };
     const auto refined = job.run(progress, never);
@@ -141,13 +143,13 @@ int main(int argc, char** argv) {
               << refined.contrast.fraction_original_more_helpful << "; " << st.seconds
               << " s (rebuild/render " << st.rebuild_render_seconds << " s, gradients "
               << st.gradient_seconds << " s) -> " << c.params.output_path << "\n";
-    if (!c.validation_json.empty()) writeText(c.validation_json, ftncfm::contrast::validationJson(st));
+    if (!c.validation_json.empty())
+      writeText(c.validation_json, ftncfm::contrast::validationJson(st));
     if (!c.bench_json.empty()) {
       const nlohmann::json bench = {
           {"elites", st.elites},
           {"counterexamples", st.counterexamples},
-          {"counterexamples_per_second",
-           st.seconds > 0 ? st.counterexamples / st.seconds : 0.0},
+          {"counterexamples_per_second", st.seconds > 0 ? st.counterexamples / st.seconds : 0.0},
           {"rebuild_render_seconds", st.rebuild_render_seconds},
           {"gradient_seconds", st.gradient_seconds},
           {"seconds", st.seconds},
