@@ -143,11 +143,16 @@ PY
 ECHO=$!
 PIDS+=($ECHO)
 # The result must not be published before the echo above listens.
+listening=0
 for _ in $(seq 100); do
-  "${IN_A[@]}" rostopic info /influence_coordinator/score_influence/result 2>/dev/null |
-    sed -n '/Subscribers:/,$p' | grep -q '^ \* ' && break
+  if "${IN_A[@]}" rostopic info /influence_coordinator/score_influence/result 2>/dev/null |
+    sed -n '/Subscribers:/,$p' | grep -q '^ \* '; then
+    listening=1
+    break
+  fi
   sleep 0.1
 done
+[[ $listening = 1 ]] || fail "rostopic echo did not subscribe to the result within 10 s"
 "${IN_A[@]}" rostopic pub -1 /influence_coordinator/score_influence/goal \
   ftncfm_msgs/ScoreInfluenceActionGoal "{goal: {dataset_path: '$DIR_A/data/toy.ftncfmds', \
   model_path: '$DIR_A/data/guide.ckpt', depth: 8, minibatch: 8, seed: 11, \

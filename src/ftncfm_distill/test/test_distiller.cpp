@@ -349,14 +349,21 @@ TEST(Distiller, CancelStopsPromptlyAndLeavesAValidCheckpoint) {
     last_iteration = progress.iteration;
   };
   std::chrono::steady_clock::time_point cancelled_at;
+  std::atomic<bool> returned{false};  // a run that ends early must not leave the canceller waiting
   std::thread canceller([&] {
-    while (last_iteration.load() < 6) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (last_iteration.load() < 6 && !returned.load() &&
+           std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
     cancelled_at = std::chrono::steady_clock::now();
     cancel = true;
   });
   const DistillResult result = distiller.run(callbacks);
   const auto returned_at = std::chrono::steady_clock::now();
+  returned = true;
   canceller.join();
+  ASSERT_GE(last_iteration.load(), 6) << "the run ended or stalled before it could be cancelled";
   EXPECT_EQ(result.status, DistillStatus::kCancelled);
   EXPECT_LT(std::chrono::duration<double>(returned_at - cancelled_at).count(), 2.0);
   EXPECT_LT(result.iterations, 100);

@@ -65,10 +65,28 @@ MASTER=http://$IP_A:11311
 # A command prefix, not a function: "${IN_A[@]}" cmd & gives cmd's own PID (ip and env exec it).
 IN_A=(ip netns exec "$NS_A" env ROS_MASTER_URI=$MASTER ROS_IP=$IP_A ROS_HOME="$DIR_A/ros")
 
+# Polls the command until it succeeds; the check fails naming WHAT after TRIES polls SEC apart
+# (a loop that fell through went on as if the condition held).
+wait_until() {
+  local what=$1 tries=$2 interval=$3
+  shift 3
+  for _ in $(seq "$tries"); do "$@" && return 0; sleep "$interval"; done
+  echo "FAIL: $what (not within $tries polls of $interval s)"
+  exit 1
+}
+master_up() { "${IN_A[@]}" rosparam list > /dev/null 2>&1; }
+coordinator_up() {
+  "${IN_A[@]}" rosservice list 2>/dev/null | grep -q /influence_coordinator/request_shard
+}
+result_has_a_subscriber() {
+  "${IN_A[@]}" rostopic info /influence_coordinator/score_influence/result 2>/dev/null |
+    sed -n '/Subscribers:/,$p' | grep -q '^ \* '
+}
+
 "$BIN/make_influence_fixture" "$DIR_A/data" > /dev/null
 "${IN_A[@]}" roscore -p 11311 > "$WORK/roscore.log" 2>&1 &
 PIDS+=($!)
-for _ in $(seq 50); do "${IN_A[@]}" rosparam list > /dev/null 2>&1 && break; sleep 0.2; done
+wait_until "the master on host A answers" 50 0.2 master_up
 "${IN_A[@]}" rosparam load "$ROOT/src/ftncfm_influence/config/influence_coordinator.yaml" /influence_coordinator
 "${IN_A[@]}" rosparam load "$ROOT/src/ftncfm_influence/test/influence_coordinator_test.yaml" /influence_coordinator
 "${IN_A[@]}" "$BIN/influence_coordinator" > "$WORK/coordinator.log" 2>&1 &
@@ -87,17 +105,10 @@ PIDS+=($!)
   > "$WORK/result.txt" 2>&1 &
 ECHO=$!
 PIDS+=($ECHO)
-for _ in $(seq 100); do
-  "${IN_A[@]}" rosservice list 2>/dev/null | grep -q /influence_coordinator/request_shard && break
-  sleep 0.2
-done
+wait_until "the coordinator serves request_shard" 100 0.2 coordinator_up
 # The result must not be published before the echo above listens: wait until the master lists it
 # among the result topic's subscribers.
-for _ in $(seq 100); do
-  "${IN_A[@]}" rostopic info /influence_coordinator/score_influence/result 2>/dev/null |
-    sed -n '/Subscribers:/,$p' | grep -q '^ \* ' && break
-  sleep 0.1
-done
+wait_until "rostopic echo subscribes to the result" 100 0.1 result_has_a_subscriber
 "${IN_A[@]}" rostopic pub -1 /influence_coordinator/score_influence/goal \
   ftncfm_msgs/ScoreInfluenceActionGoal "{goal: {dataset_path: '$DIR_A/data/toy.ftncfmds', \
   model_path: '$DIR_A/data/guide.ckpt', depth: 8, minibatch: 8, seed: 11, \

@@ -1,11 +1,13 @@
 // `rosbag play --clock` of a recorded bag into ingest_node's live mode gives the data set the file
-// ingest gives from the same bag: same samples, same ids, same data set id. live_replay.test ends the
-// recording by the idle timeout, live_replay_finish.test (idle_timeout_s 0) by ~finish_recording.
-// The node's status also reaches /diagnostics (status_diagnostics.h).
+// ingest gives from the same bag: same samples, same ids, same data set id. live_replay.test ends
+// the recording by the idle timeout, live_replay_finish.test (idle_timeout_s 0) by
+// ~finish_recording. The node's status also reaches /diagnostics (status_diagnostics.h).
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <ftncfm_msgs/PipelineStatus.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
 #include <std_srvs/Trigger.h>
 
 #include <chrono>
@@ -19,6 +21,7 @@
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_ingest/ingest.h"
+#include "ftncfm_ingest/live_recorder.h"
 #include "ftncfm_ingest/synthetic_bag.h"
 
 namespace ftncfm::ingest {
@@ -93,14 +96,22 @@ TEST(LiveReplay, EqualsFileIngestOfTheSameBag) {
 
   ASSERT_TRUE(waitFor([&] { return current().progress.stage == "record"; }, 30.0))
       << "ingest_node did not start recording: " << current().message;
-  // -d: the node's subscribers connect to rosbag's new publishers before the first message.
-  const std::string play = "rosbag play --clock -q -d 2 " + source + " > " +
-                           tmp.file("play.log") + " 2>&1";
+  // The node's subscribers connect to rosbag's publishers before the first message: rosbag
+  // waits for them (bounded: a topic nobody subscribes to would hold it for ever).
+  const std::string play = "timeout 60 rosbag play --clock -q --wait-for-subscribers " + source +
+                           " > " + tmp.file("play.log") + " 2>&1";
   ASSERT_EQ(std::system(play.c_str()), 0) << play;
   if (idle_timeout_s == 0.0) {
     ros::ServiceClient finish = root.serviceClient<std_srvs::Trigger>("/ingest/finish_recording");
     ASSERT_TRUE(finish.waitForExistence(ros::Duration(10.0)));  // roscpp waits in wall time
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last messages in flight
+    // The last messages in flight: the status counts every one the recorder has written.
+    uint64_t played = 0;
+    {
+      rosbag::Bag bag(source, rosbag::bagmode::Read);
+      played = rosbag::View(bag, rosbag::TopicQuery(recordedTopics(file_params))).size();
+    }
+    ASSERT_TRUE(waitFor([&] { return current().progress.done >= played; }, 30.0))
+        << "the recorder wrote " << current().progress.done << " of " << played << " messages";
     EXPECT_EQ(current().state, ftncfm_msgs::PipelineStatus::RUNNING)
         << "without an idle timeout only the service ends the recording";
     std_srvs::Trigger call;
