@@ -9,6 +9,7 @@
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_models/policy_model.h"
 #include "ftncfm_models/test_support/tiny_model.h"
+#include "ftncfm_models/test_support/train_node_reference.h"
 #include "ftncfm_models/training.h"
 #include "ftncfm_ros/conversions.h"
 #include "ftncfm_ros/test_support/action_test_client.h"
@@ -21,18 +22,8 @@ using TrainClient = test::ActionTestClient<ftncfm_msgs::TrainPolicyAction>;
 
 constexpr uint64_t kSeed = 7;
 
-// What test/train_node_test.yaml plus the goals below configure, built without the node's code.
 TrainingConfig referenceConfig(int64_t budget_steps) {
-  TrainingConfig config;
-  config.model = test::tinyModelConfig(test::kFixtureModelWidth);
-  config.batch_size = 16;
-  config.eval_every = 10;
-  config.log_every = 5;
-  config.threads = 1;
-  config.seed = kSeed;
-  config.budget_steps = budget_steps;
-  config.print_progress = false;
-  return config;
+  return test::trainNodeReferenceConfig(budget_steps, kSeed);
 }
 
 class TrainNodeTest : public ::testing::Test {
