@@ -103,6 +103,12 @@ if(CATKIN_ENABLE_TESTING)
     INGEST_NODE_BIN="$<TARGET_FILE:ingest_node>")
   add_dependencies(test_ingest_master_restart ingest_node)
 
+  # ingest_node cancelled and killed mid-goal, then launched again: its own master.
+  catkin_add_gtest(test_ingest_node_kill test/test_ingest_node_kill.cpp)
+  target_link_libraries(test_ingest_node_kill ftncfm_ingest_ros)
+  target_compile_definitions(test_ingest_node_kill PRIVATE INGEST_NODE_BIN="$<TARGET_FILE:ingest_node>")
+  add_dependencies(test_ingest_node_kill ingest_node)
+
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_ingest_defaults test/ingest_defaults.test test/test_ingest_defaults.cpp)
   target_link_libraries(test_ingest_defaults ftncfm_ingest_ros)

@@ -800,6 +800,10 @@ IngestResult ingestBags(const IngestParams& params, const IngestProgressCallback
   d.control_rate_hz = params.action_rate_hz;
   Context context{params, tasks, d, result.report, progress, callback, cancel, instruction_mapping};
   for (const auto& path : params.bag_paths) {
+    // Before every bag as well as every kProgressEveryMessages messages within one: a bag of one
+    // short episode (the benchmark's have under 200 messages) never reached the in-bag check, so
+    // an ingest of many small bags could not be cancelled at all.
+    if (cancel) cancel->throwIfCancelled();
     const size_t samples_before = d.samples.size();
     const size_t kept_before = result.report.episodes_kept;
     const uint64_t bytes_before = progress.bytes_done;

@@ -538,6 +538,20 @@ TEST_F(BagIngestTest, BadBagsFailOrAreSkipped) {
       << error;
 }
 
+// A cancel is seen between bags too: bags of one short episode (under the 256 messages between
+// the in-bag checks, like the benchmark's) could not be cancelled at all.
+TEST_F(BagIngestTest, ACancelStopsAnIngestOfSmallBagsAtTheNextBag) {
+  for (int k = 0; k < 3; ++k) bag("small" + std::to_string(k), {SyntheticEpisode{}});
+  CancelToken cancel;
+  size_t bags_seen = 0;
+  const auto progress = [&](const IngestProgress& p) {
+    if (p.bags_done >= 1) cancel.cancel();
+    bags_seen = p.bags_done;
+  };
+  EXPECT_THROW(ingestBags(params_, progress, &cancel), Cancelled);
+  EXPECT_EQ(bags_seen, 1u) << "bags read after the cancel";
+}
+
 // Issue 15: a folder was "bag file does not exist"; the library says what it is (the command and
 // the node expand a folder into its bags before they get here).
 TEST_F(BagIngestTest, AFolderOrAFifoIsNamedForWhatItIs) {

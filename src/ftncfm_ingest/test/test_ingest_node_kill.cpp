@@ -1,0 +1,141 @@
+// Issue 15 item 6 for ingest_node serving IngestBags: a goal cancelled midway ends PREEMPTED (it
+// ran to SUCCEEDED before: bags of under 256 messages never reached the cancel check) and
+// leaves the previous cache at its cache_path byte for byte (nothing half-written, no temporary);
+// the node killed with SIGKILL midway writes nothing, and the relaunched node given the same goal
+// writes the cache of an uninterrupted run byte for byte (the ingest starts over: it is short and
+// has no resume). The test runs its own master and the node.
+#include <ftncfm_msgs/IngestBagsAction.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ftncfm_core/test_support/temp_dir.h"
+#include "ftncfm_ingest/synthetic_bag.h"
+#include "ftncfm_ros/test_support/action_test_client.h"
+#include "ftncfm_ros/test_support/own_master.h"
+
+namespace ftncfm::ingest {
+namespace {
+
+namespace fs = std::filesystem;
+using IngestClient = test::ActionTestClient<ftncfm_msgs::IngestBagsAction>;
+
+std::string bytesOf(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Sends the goal and waits for its first progress past zero: the goal is then mid-ingest.
+bool startAndWaitForProgress(IngestClient& client, const ftncfm_msgs::IngestBagsGoal& goal) {
+  client.send(goal);
+  return client.waitForFeedback(
+      [](const auto& feedback) {
+        for (const auto& f : feedback) {
+          if (f.progress.stage == "ingest" && f.progress.done > 0) return true;
+        }
+        return false;
+      },
+      60.0);
+}
+
+class IngestNodeKill : public ::testing::Test {
+ protected:
+  // Enough bags that a goal is still reading them when its first progress arrives.
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir("ingest_node_kill");
+    fs::create_directories(dir_->file("bags"));
+    for (uint32_t k = 0; k < 200; ++k) {
+      SyntheticBagWriter writer(dir_->file("bags/episode" + std::to_string(1000 + k) + ".bag"));
+      SyntheticEpisode episode;
+      episode.index = k;
+      episode.steps = 12;
+      episode.width = episode.height = 64;
+      episode.markers = true;
+      writer.write(episode);
+      writer.close();
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  void SetUp() override {
+    master_ = test::startOwnMaster(120.0);
+    ASSERT_TRUE(master_) << "no master";
+    ros::start();
+    launch();
+  }
+  void launch() {
+    node_ = std::make_unique<test::ChildGroup>(
+        std::vector<std::string>{INGEST_NODE_BIN, "__name:=ingest_node", "_serve_action:=true"},
+        dir_->file("ingest_node.log"));
+    client_ = std::make_unique<IngestClient>("/ingest_node/ingest_bags");
+    ASSERT_TRUE(client_->connect(120.0)) << bytesOf(dir_->file("ingest_node.log"));
+  }
+  static ftncfm_msgs::IngestBagsGoal goal(const std::string& cache) {
+    ftncfm_msgs::IngestBagsGoal g;
+    g.bag_paths = {dir_->file("bags")};
+    g.cache_path = cache;
+    return g;
+  }
+  static void expectOnlyFile(const std::string& folder, const std::string& name) {
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      EXPECT_EQ(entry.path().filename().string(), name) << "left in " << folder;
+    }
+  }
+
+  static test::TempDir* dir_;
+  std::unique_ptr<test::ChildGroup> master_, node_;
+  std::unique_ptr<IngestClient> client_;
+};
+test::TempDir* IngestNodeKill::dir_ = nullptr;
+
+TEST_F(IngestNodeKill, ACancelledGoalLeavesThePreviousCacheWhole) {
+  const std::string cache = dir_->file("cancelled/data.ftds");
+  ASSERT_EQ(client_->run(goal(cache), 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_->result()->error;
+  const std::string previous = bytesOf(cache);
+  ASSERT_FALSE(previous.empty());
+  ASSERT_TRUE(startAndWaitForProgress(*client_, goal(cache)));
+  ASSERT_FALSE(client_->state().isDone()) << "the goal ended before the cancel";
+  client_->client().cancelGoal();
+  ASSERT_TRUE(client_->wait(60.0)) << "no result after the cancel";
+  EXPECT_EQ(client_->state(), actionlib::SimpleClientGoalState::PREEMPTED)
+      << client_->state().toString() << ": " << client_->result()->error;
+  EXPECT_TRUE(bytesOf(cache) == previous) << "the previous cache changed";
+  expectOnlyFile(dir_->file("cancelled"), "data.ftds");
+}
+
+TEST_F(IngestNodeKill, ARelaunchedNodeWritesTheUninterruptedCache) {
+  const std::string whole = dir_->file("whole/data.ftds");
+  ASSERT_EQ(client_->run(goal(whole), 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_->result()->error;
+  const std::string cache = dir_->file("killed/data.ftds");
+  ASSERT_TRUE(startAndWaitForProgress(*client_, goal(cache)));
+  ASSERT_FALSE(client_->state().isDone()) << "the goal ended before the kill";
+  client_.reset();
+  node_->kill();
+  EXPECT_FALSE(fs::exists(cache));
+  if (fs::exists(dir_->file("killed"))) {
+    EXPECT_TRUE(fs::is_empty(dir_->file("killed")));
+  }
+
+  launch();
+  ASSERT_EQ(client_->run(goal(cache), 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_->result()->error;
+  EXPECT_TRUE(bytesOf(cache) == bytesOf(whole)) << "the relaunched node's cache differs";
+  expectOnlyFile(dir_->file("killed"), "data.ftds");
+}
+
+}  // namespace
+}  // namespace ftncfm::ingest
+
+int main(int argc, char** argv) {
+  return ftncfm::test::runOwnMasterTests(argc, argv, "test_ingest_node_kill");
+}
