@@ -90,6 +90,15 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_contrast_node ftncfm_contrast_job ftncfm_recorder ftncfm_ingest
     ${catkin_LIBRARIES})
   add_dependencies(test_contrast_node contrast_node)
+  # contrast_node killed mid-goal and launched again (its own master): the journal resumes.
+  catkin_add_gtest(test_contrast_node_kill test/test_contrast_node_kill.cpp)
+  target_include_directories(test_contrast_node_kill SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_contrast_node_kill ftncfm_contrast_job ftncfm_recorder ftncfm_ingest
+    ${catkin_LIBRARIES})
+  target_compile_definitions(test_contrast_node_kill PRIVATE
+    CONTRAST_NODE_BIN="$<TARGET_FILE:contrast_node>"
+    CONTRAST_YAML="${PROJECT_SOURCE_DIR}/config/contrast.yaml")
+  add_dependencies(test_contrast_node_kill contrast_node)
   # Records episodes with the project's recorder and ingests them: the rebuild reads only the cache.
   # Templates, the expert oracle, validation and the generator on mid-episode expert states.
   catkin_add_gtest(test_counterexample_templates test/test_counterexample_templates.cpp)

@@ -59,7 +59,8 @@ ContrastJobParams contrastJobParams(const ftncfm_msgs::RefineWeightsGoal& goal,
   p.influence_path = goal.influence_path;  // "" = the topic
   if (goal.override_beta) p.refinement.beta = goal.beta;
   if (!goal.templates.empty()) p.templates = goal.templates;
-  if (goal.counterexamples_per_elite > 0) p.counterexamples_per_elite = goal.counterexamples_per_elite;
+  if (goal.counterexamples_per_elite > 0)
+    p.counterexamples_per_elite = goal.counterexamples_per_elite;
   if (goal.override_seed) p.seed = goal.seed;
   if (!goal.output_path.empty()) p.output_path = goal.output_path;
   if (p.output_path.empty()) throw std::invalid_argument("no output_path (goal or parameter)");
@@ -121,8 +122,12 @@ ftncfm_msgs::RefineWeightsResult ContrastNode::run(const ftncfm_msgs::RefineWeig
   ROS_INFO_STREAM("contrast_node: " << stats.elites << " elites: " << stats.scene << " scene, "
                                     << stats.language << " language counterexamples, "
                                     << stats.unrefined << " unrefined; original more helpful for "
-                                    << refined.contrast.fraction_original_more_helpful
-                                    << " -> " << params.output_path);
+                                    << refined.contrast.fraction_original_more_helpful << " -> "
+                                    << params.output_path);
+  if (stats.restored > 0) {
+    ROS_INFO_STREAM("contrast_node: resumed: " << stats.restored << " of " << stats.elites
+                                               << " elites from the journal of an earlier run");
+  }
   ftncfm_msgs::RefineWeightsResult result;
   result.output_path = params.output_path;
   result.elites = stats.elites;
@@ -141,8 +146,9 @@ bool ContrastNode::render(ftncfm_msgs::RenderCounterexample::Request& request,
       ContrastJobParams p = params_.defaults;
       p.influence_path.clear();  // rendering needs no records
       if (p.dataset_path.empty() || p.model_path.empty()) {
-        throw std::invalid_argument("parameters dataset_path and model_path must name the data set "
-                                    "and guide model to render from");
+        throw std::invalid_argument(
+            "parameters dataset_path and model_path must name the data set "
+            "and guide model to render from");
       }
       render_job_ = std::make_unique<ContrastJob>(p);
     }
