@@ -107,13 +107,14 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_feature_node_kill PRIVATE
     FEATURE_NODE_BIN="$<TARGET_FILE:feature_node>")
   add_dependencies(test_feature_node_kill feature_node)
-  # train_node killed mid-goal and launched again, resuming from its training state.
-  catkin_add_gtest(test_train_node_kill test/test_train_node_kill.cpp)
-  target_compile_definitions(test_train_node_kill PRIVATE
+  # train_node killed mid-goal and launched again (resuming from its training state), and under a
+  # file-size limit: its own master, the node as a child.
+  catkin_add_gtest(test_train_node_faults test/test_train_node_faults.cpp)
+  target_compile_definitions(test_train_node_faults PRIVATE
     TRAIN_NODE_BIN="$<TARGET_FILE:train_node>"
     TRAIN_NODE_TEST_YAML="${PROJECT_SOURCE_DIR}/test/train_node_test.yaml")
-  add_dependencies(test_train_node_kill train_node)
-  foreach(ros_test test_train_node test_feature_node test_feature_node_kill test_train_node_kill)
+  add_dependencies(test_train_node_faults train_node)
+  foreach(ros_test test_train_node test_feature_node test_feature_node_kill test_train_node_faults)
     target_include_directories(${ros_test} PRIVATE test_support/include)
     target_include_directories(${ros_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(${ros_test} ftncfm_models ${catkin_LIBRARIES})
