@@ -19,6 +19,7 @@
 #include "ftncfm_bringup/pipeline_params.h"
 #include "ftncfm_bringup/pipeline_runner.h"
 #include "ftncfm_core/dataset_cache.h"
+#include "ftncfm_core/test_support/file_bytes.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_ingest/bag_paths.h"
 #include "ftncfm_ingest/ingest.h"
@@ -34,8 +35,12 @@ namespace fs = std::filesystem;
 class DistillNodeProcess {
  public:
   DistillNodeProcess() {
-    const char* argv[] = {"rosrun", "ftncfm_distill", "distill_node", "__name:=distill_node",
-                          "~influence_records:=/contrast_node/records", nullptr};
+    const char* argv[] = {"rosrun",
+                          "ftncfm_distill",
+                          "distill_node",
+                          "__name:=distill_node",
+                          "~influence_records:=/contrast_node/records",
+                          nullptr};
     if (posix_spawnp(&pid_, "rosrun", nullptr, nullptr, const_cast<char**>(argv), environ) != 0) {
       throw std::runtime_error("cannot start distill_node with rosrun");
     }
@@ -53,12 +58,7 @@ class DistillNodeProcess {
   pid_t pid_ = -1;
 };
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream content;
-  content << in.rdbuf();
-  return content.str();
-}
+using ftncfm::test::fileBytes;
 
 TEST(Pipeline, EndToEndResumesAfterTheDistillNodeIsKilled) {
   ros::NodeHandle private_nh("~"), nh;
@@ -118,16 +118,16 @@ TEST(Pipeline, EndToEndResumesAfterTheDistillNodeIsKilled) {
         layout.coreset_policy, layout.random_policy, layout.full_policy}) {
     EXPECT_GT(fs::file_size(file), 0u) << file;
   }
-  EXPECT_NE(readFile(layout.refined).find("refined_weight"), std::string::npos);
+  EXPECT_NE(fileBytes(layout.refined).find("refined_weight"), std::string::npos);
   const Dataset coreset = loadDatasetCache(layout.coreset_dataset);  // the coreset bag ingested
   const size_t expected = static_cast<size_t>(0.1 * data.samples.size());
   EXPECT_GE(coreset.samples.size(), 2u);
   EXPECT_LE(coreset.samples.size(), expected + 2) << "one per task at least, ratio 0.1";
   EXPECT_EQ(loadDatasetCache(layout.random_dataset).samples.size(), coreset.samples.size());
-  for (const char* row : {"| full data |", "| coreset (ftncfm) |", "| random subset |",
-                          "coreset bag: "}) {
+  for (const char* row :
+       {"| full data |", "| coreset (ftncfm) |", "| random subset |", "coreset bag: "}) {
     EXPECT_NE(outcome.table.find(row), std::string::npos) << row << " missing in\n"
-                                                         << outcome.table;
+                                                          << outcome.table;
   }
   EXPECT_EQ(outcome.outputs.at("coreset_bag"), layout.coreset_bag);
 

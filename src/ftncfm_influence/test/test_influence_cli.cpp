@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ftncfm_core/test_support/file_bytes.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_influence/influence_options.h"
 #include "ftncfm_influence/influence_results.h"
@@ -23,11 +24,7 @@ struct CliRun {
   std::string output;
 };
 
-std::string bytesOf(const std::string& path) {
-  std::stringstream text;
-  text << std::ifstream(path, std::ios::binary).rdbuf();
-  return text.str();
-}
+using ftncfm::test::fileBytes;
 
 // What two runs of the same job must share: everything but the seconds.
 void expectSameResults(const InfluenceResults& a, const InfluenceResults& b) {
@@ -218,14 +215,14 @@ TEST_F(InfluenceCliTest, AFullDiskLeavesThePreviousResultsWhole) {
                            " --out " + out +
                            " --depth 8 --minibatch-size 8 --chunk-size 4 --chunks-per-shard 2";
   ASSERT_EQ(run(args + " --seed 1").status, 0);
-  const std::string previous = bytesOf(out);
+  const std::string previous = fileBytes(out);
   const std::string limit = std::to_string(previous.size() / 2);
   const CliRun full = run(args + " --seed 2", "prlimit --fsize=" + limit + " ");
   EXPECT_EQ(full.status, 1) << full.output;
   EXPECT_NE(full.output.find("ftncfm_influence: cannot write '" + out + "': File too large"),
             std::string::npos)
       << full.output;
-  EXPECT_EQ(bytesOf(out), previous);
+  EXPECT_EQ(fileBytes(out), previous);
   for (const auto& entry : fs::directory_iterator(dir_->file("full"))) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
   }

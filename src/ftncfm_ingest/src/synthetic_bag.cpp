@@ -18,6 +18,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
@@ -144,8 +146,8 @@ geometry_msgs::TransformStamped transform(const std::string& parent, const Objec
 
 // Any type's serialized bytes, written with its definition as its recorder would.
 void writeBytes(rosbag::Bag& bag, const std::string& topic, const ros::Time& t,
-                const std::string& datatype, const std::string& md5,
-                const std::string& definition, std::vector<uint8_t> bytes) {
+                const std::string& datatype, const std::string& md5, const std::string& definition,
+                std::vector<uint8_t> bytes) {
   topic_tools::ShapeShifter raw;
   raw.morph(md5, datatype, definition, "");
   ros::serialization::IStream in(bytes.data(), static_cast<uint32_t>(bytes.size()));
@@ -186,14 +188,15 @@ const char* const kControllerStateType = "control_msgs/JointTrajectoryController
 
 const std::string& controllerStateDefinition() {
   static const std::string text =
-      std::string("Header header\n"
-                  "string[] joint_names\n"
-                  "trajectory_msgs/JointTrajectoryPoint desired\n"
-                  "trajectory_msgs/JointTrajectoryPoint actual\n"
-                  "trajectory_msgs/JointTrajectoryPoint error  # Redundant, but useful\n"
-                  "\n"
-                  "================================================================================\n"
-                  "MSG: std_msgs/Header\n") +
+      std::string(
+          "Header header\n"
+          "string[] joint_names\n"
+          "trajectory_msgs/JointTrajectoryPoint desired\n"
+          "trajectory_msgs/JointTrajectoryPoint actual\n"
+          "trajectory_msgs/JointTrajectoryPoint error  # Redundant, but useful\n"
+          "\n"
+          "================================================================================\n"
+          "MSG: std_msgs/Header\n") +
       ros::message_traits::Definition<std_msgs::Header>::value() +
       "\n================================================================================\n"
       "MSG: trajectory_msgs/JointTrajectoryPoint\n"
@@ -328,6 +331,22 @@ void SyntheticBagWriter::write(const SyntheticEpisode& e) {
     writeString(bag_layout::kEpisodeTopic, e.start_s + (e.steps - 1) / e.rate_hz,
                 bag_layout::episodeEndMarker(e.index, e.success));
   }
+}
+
+std::vector<std::string> writeOneEpisodeBags(const std::string& folder, uint32_t count,
+                                             SyntheticEpisode episode) {
+  std::filesystem::create_directories(folder);
+  std::vector<std::string> paths;
+  for (uint32_t k = 0; k < count; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "episode%04u.bag", k);
+    paths.push_back((std::filesystem::path(folder) / name).string());
+    SyntheticBagWriter writer(paths.back());
+    episode.index = k;
+    writer.write(episode);
+    writer.close();
+  }
+  return paths;
 }
 
 }  // namespace ftncfm::ingest

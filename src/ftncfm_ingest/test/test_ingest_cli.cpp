@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "ftncfm_core/test_support/file_bytes.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_ingest/ingest_node.h"
 #include "ftncfm_ingest/synthetic_bag.h"
@@ -28,11 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string bytesOf(const std::string& path) {
-  std::stringstream text;
-  text << std::ifstream(path, std::ios::binary).rdbuf();
-  return text.str();
-}
+using ftncfm::test::fileBytes;
 
 class IngestCliTest : public ::testing::Test {
  protected:
@@ -40,18 +37,11 @@ class IngestCliTest : public ::testing::Test {
   // one page: a run whose stderr nobody reads stops in the middle of the bags.
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("ingest_cli");
-    for (uint32_t k = 0; k < 80; ++k) {
-      bags_.push_back(dir_->file("bags/episode" + std::to_string(k) + ".bag"));
-      fs::create_directories(dir_->file("bags"));
-      SyntheticBagWriter writer(bags_.back());
-      SyntheticEpisode episode;
-      episode.index = k;
-      episode.steps = 4;
-      episode.width = episode.height = 16;
-      episode.markers = true;
-      writer.write(episode);
-      writer.close();
-    }
+    SyntheticEpisode episode;
+    episode.steps = 4;
+    episode.width = episode.height = 16;
+    episode.markers = true;
+    bags_ = writeOneEpisodeBags(dir_->file("bags"), 80, episode);
   }
   static void TearDownTestSuite() { delete dir_; }
 
@@ -70,7 +60,7 @@ class IngestCliTest : public ::testing::Test {
     command += extra + " > " + log + " 2>&1";
     const int raw = std::system(command.c_str());
     const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-    return {status, bytesOf(log)};
+    return {status, fileBytes(log)};
   }
 
   static test::TempDir* dir_;
@@ -106,7 +96,7 @@ TEST_F(IngestCliTest, AnOutputThatCannotBeWrittenIsRefusedBeforeReadingABag) {
 TEST_F(IngestCliTest, AFullDiskLeavesThePreviousCacheWhole) {
   const std::string cache = dir_->file("full/data.ftds");
   ASSERT_EQ(run(cache).first, 0);
-  const std::string previous = bytesOf(cache);
+  const std::string previous = fileBytes(cache);
   const auto [status, text] =
       run(cache, "--seed 5", "prlimit --fsize=" + std::to_string(previous.size() / 2) + " ");
   EXPECT_EQ(status, 1) << text;
@@ -115,7 +105,7 @@ TEST_F(IngestCliTest, AFullDiskLeavesThePreviousCacheWhole) {
                       "File too large"),
             std::string::npos)
       << text;
-  EXPECT_EQ(bytesOf(cache), previous);
+  EXPECT_EQ(fileBytes(cache), previous);
   for (const auto& entry : fs::directory_iterator(dir_->file("full"))) {
     EXPECT_EQ(entry.path().filename().string(), "data.ftds");
   }
@@ -165,26 +155,22 @@ TEST_F(IngestCliTest, KilledMidIngestTheSameCommandGivesTheSameCache) {
 
   const auto [status, text] = run(cache);
   ASSERT_EQ(status, 0) << text;
-  EXPECT_EQ(bytesOf(cache), bytesOf(whole));
+  EXPECT_EQ(fileBytes(cache), fileBytes(whole));
 }
 
 // Issue 15: a folder was refused as "bag file does not exist", and with every bag skipped the
 // error was glued to the progress line. A folder now stands for its bags (the same cache as
 // naming them), and the error starts a line of its own, every bag's reason under it.
 TEST_F(IngestCliTest, AFolderStandsForItsBagsAndAFailureStartsALineOfItsOwn) {
-  // The folder's bags in name order (episode0, episode1, episode10, ...), named one by one.
-  std::vector<std::string> sorted = bags_;
-  std::sort(sorted.begin(), sorted.end());
+  // The folder's bags named one by one (bags_ is in name order).
   const std::string listed = dir_->file("listed/data.ftds");
-  std::string listed_command = std::string(INGEST_CLI) + " -o " + listed;
-  for (const auto& bag : sorted) listed_command += " " + bag;
+  ASSERT_EQ(run(listed).first, 0);
   const std::string log = dir_->file("folder.log");
-  ASSERT_EQ(std::system((listed_command + " > " + log + " 2>&1").c_str()), 0) << bytesOf(log);
   const std::string from_folder = dir_->file("folder/data.ftds");
   const std::string command = std::string(INGEST_CLI) + " -o " + from_folder + " " +
                               dir_->file("bags") + " > " + log + " 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << bytesOf(log);
-  EXPECT_TRUE(bytesOf(from_folder) == bytesOf(listed)) << "the folder's cache differs";
+  ASSERT_EQ(std::system(command.c_str()), 0) << fileBytes(log);
+  EXPECT_TRUE(fileBytes(from_folder) == fileBytes(listed)) << "the folder's cache differs";
 
   fs::create_directories(dir_->file("bad"));
   for (const std::string name : {"a", "b"})
@@ -196,7 +182,7 @@ TEST_F(IngestCliTest, AFolderStandsForItsBagsAndAFailureStartsALineOfItsOwn) {
   const int raw = std::system(bad_command.c_str());
   ASSERT_TRUE(WIFEXITED(raw));
   EXPECT_EQ(WEXITSTATUS(raw), 1);
-  const std::string text = bytesOf(failed);
+  const std::string text = fileBytes(failed);
   EXPECT_NE(text.find(" MB \nftncfm_ingest: no samples: 2 bags, 0 episodes (0 kept, 2 skipped"),
             std::string::npos)
       << text;
@@ -223,13 +209,13 @@ TEST(IngestBench, MakesItsBagFolderAndNamesOneItCannotMake) {
         " --sizes 0.002 --compressed-sizes 0 --width 32 --height 24 --dir '" + dir + "' --out '" +
         out + "' > '" + log + "' 2>&1";
     const int raw = std::system(command.c_str());
-    return std::pair{WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw), bytesOf(log)};
+    return std::pair{WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw), fileBytes(log)};
   };
   const std::string out = tmp.file("results/ingest_bench.json");
   const auto [status, text] = run(tmp.file("not/yet/made"), out);
   EXPECT_EQ(status, 0) << text;
   EXPECT_TRUE(fs::is_directory(tmp.file("not/yet/made")));
-  EXPECT_NE(bytesOf(out).find("\"mb_per_second\""), std::string::npos) << text;
+  EXPECT_NE(fileBytes(out).find("\"mb_per_second\""), std::string::npos) << text;
 
   std::ofstream(tmp.file("a_file")) << "x";
   const auto [refused, reason] = run(tmp.file("a_file/bags"), tmp.file("other.json"));

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/test_support/file_bytes.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_ros/master_watch.h"
 #include "ftncfm_ros/test_support/action_test_client.h"
@@ -25,12 +26,7 @@
 namespace ftncfm::ingest {
 namespace {
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using ftncfm::test::fileBytes;
 
 // Its own master and an idle ingest_node serving IngestBags, its action connected (its parameters
 // read from the first master): what the master does next is the only thing that changes.
@@ -45,18 +41,18 @@ class IngestMasterRestart : public ::testing::Test {
         log_);
     client_ = std::make_unique<test::ActionTestClient<ftncfm_msgs::IngestBagsAction>>(
         "/ingest_node/ingest_bags");
-    ASSERT_TRUE(client_->connect(120.0)) << "ingest_node did not come up: " << readFile(log_);
+    ASSERT_TRUE(client_->connect(120.0)) << "ingest_node did not come up: " << fileBytes(log_);
   }
 
   // Restarts the master and expects the node to exit with kExitMasterRestarted; its log.
   std::string restartAndExpectExit() {
     EXPECT_TRUE(test::restartOwnMaster(master_, 120.0)) << "the master did not restart";
     const auto status = node_->waitExit(120.0);
-    EXPECT_TRUE(status) << "the node still runs after the restart: " << readFile(log_);
+    EXPECT_TRUE(status) << "the node still runs after the restart: " << fileBytes(log_);
     if (status) {
-      EXPECT_EQ(*status, ftncfm_ros::kExitMasterRestarted) << readFile(log_);
+      EXPECT_EQ(*status, ftncfm_ros::kExitMasterRestarted) << fileBytes(log_);
     }
-    return readFile(log_);
+    return fileBytes(log_);
   }
 
   test::TempDir dir_{"ingest_master_restart", test::TempDir::kPerTest};
@@ -66,7 +62,7 @@ class IngestMasterRestart : public ::testing::Test {
 };
 
 TEST_F(IngestMasterRestart, AnIdleNodeWhoseMasterRestartsExitsNonZeroSayingWhy) {
-  EXPECT_FALSE(node_->waitExit(0.0)) << "it exited before the restart: " << readFile(log_);
+  EXPECT_FALSE(node_->waitExit(0.0)) << "it exited before the restart: " << fileBytes(log_);
   const std::string output = restartAndExpectExit();
   EXPECT_NE(output.find("the ROS master at http://127.0.0.1:" + test::ownMasterPort() +
                         " was restarted under this node"),
@@ -81,14 +77,14 @@ TEST_F(IngestMasterRestart, AnIdleNodeWaitsForAMasterThatIsOnlyAway) {
   // Stopped for three of the watch's one-second looks: its look-up gets no answer while the
   // master is away. The node must neither exit nor decide that the master was restarted.
   master_->signal(SIGSTOP);
-  EXPECT_FALSE(node_->waitExit(3.0)) << "it exited while the master was away: " << readFile(log_);
+  EXPECT_FALSE(node_->waitExit(3.0)) << "it exited while the master was away: " << fileBytes(log_);
   master_->signal(SIGCONT);
   ASSERT_TRUE(test::waitUntil([] { return ros::master::check(); }, 120.0)) << "master not back";
-  EXPECT_FALSE(node_->waitExit(0.0)) << "it exited when the master came back: " << readFile(log_);
+  EXPECT_FALSE(node_->waitExit(0.0)) << "it exited when the master came back: " << fileBytes(log_);
   // Still registered with the master that came back (its look-up of the node's own service).
   EXPECT_TRUE(ros::service::exists("/ingest_node/get_loggers", false));
-  EXPECT_EQ(readFile(log_).find("was restarted under this node"), std::string::npos)
-      << readFile(log_);
+  EXPECT_EQ(fileBytes(log_).find("was restarted under this node"), std::string::npos)
+      << fileBytes(log_);
   // And its watch still works: a real restart afterwards ends it as in the test above.
   restartAndExpectExit();
 }

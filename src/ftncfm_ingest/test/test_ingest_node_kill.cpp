@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/test_support/file_bytes.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_ingest/synthetic_bag.h"
 #include "ftncfm_ros/test_support/action_test_client.h"
@@ -26,12 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 using IngestClient = test::ActionTestClient<ftncfm_msgs::IngestBagsAction>;
 
-std::string bytesOf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using ftncfm::test::fileBytes;
 
 // Sends the goal and waits for its first progress past zero: the goal is then mid-ingest.
 bool startAndWaitForProgress(IngestClient& client, const ftncfm_msgs::IngestBagsGoal& goal) {
@@ -51,17 +47,11 @@ class IngestNodeKill : public ::testing::Test {
   // Enough bags that a goal is still reading them when its first progress arrives.
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("ingest_node_kill");
-    fs::create_directories(dir_->file("bags"));
-    for (uint32_t k = 0; k < 200; ++k) {
-      SyntheticBagWriter writer(dir_->file("bags/episode" + std::to_string(1000 + k) + ".bag"));
-      SyntheticEpisode episode;
-      episode.index = k;
-      episode.steps = 12;
-      episode.width = episode.height = 64;
-      episode.markers = true;
-      writer.write(episode);
-      writer.close();
-    }
+    SyntheticEpisode episode;
+    episode.steps = 12;
+    episode.width = episode.height = 64;
+    episode.markers = true;
+    writeOneEpisodeBags(dir_->file("bags"), 200, episode);
   }
   static void TearDownTestSuite() { delete dir_; }
 
@@ -76,7 +66,7 @@ class IngestNodeKill : public ::testing::Test {
         std::vector<std::string>{INGEST_NODE_BIN, "__name:=ingest_node", "_serve_action:=true"},
         dir_->file("ingest_node.log"));
     client_ = std::make_unique<IngestClient>("/ingest_node/ingest_bags");
-    ASSERT_TRUE(client_->connect(120.0)) << bytesOf(dir_->file("ingest_node.log"));
+    ASSERT_TRUE(client_->connect(120.0)) << fileBytes(dir_->file("ingest_node.log"));
   }
   static ftncfm_msgs::IngestBagsGoal goal(const std::string& cache) {
     ftncfm_msgs::IngestBagsGoal g;
@@ -100,7 +90,7 @@ TEST_F(IngestNodeKill, ACancelledGoalLeavesThePreviousCacheWhole) {
   const std::string cache = dir_->file("cancelled/data.ftds");
   ASSERT_EQ(client_->run(goal(cache), 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
       << client_->result()->error;
-  const std::string previous = bytesOf(cache);
+  const std::string previous = fileBytes(cache);
   ASSERT_FALSE(previous.empty());
   ASSERT_TRUE(startAndWaitForProgress(*client_, goal(cache)));
   ASSERT_FALSE(client_->state().isDone()) << "the goal ended before the cancel";
@@ -108,7 +98,7 @@ TEST_F(IngestNodeKill, ACancelledGoalLeavesThePreviousCacheWhole) {
   ASSERT_TRUE(client_->wait(60.0)) << "no result after the cancel";
   EXPECT_EQ(client_->state(), actionlib::SimpleClientGoalState::PREEMPTED)
       << client_->state().toString() << ": " << client_->result()->error;
-  EXPECT_TRUE(bytesOf(cache) == previous) << "the previous cache changed";
+  EXPECT_TRUE(fileBytes(cache) == previous) << "the previous cache changed";
   expectOnlyFile(dir_->file("cancelled"), "data.ftds");
 }
 
@@ -129,7 +119,7 @@ TEST_F(IngestNodeKill, ARelaunchedNodeWritesTheUninterruptedCache) {
   launch();
   ASSERT_EQ(client_->run(goal(cache), 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
       << client_->result()->error;
-  EXPECT_TRUE(bytesOf(cache) == bytesOf(whole)) << "the relaunched node's cache differs";
+  EXPECT_TRUE(fileBytes(cache) == fileBytes(whole)) << "the relaunched node's cache differs";
   expectOnlyFile(dir_->file("killed"), "data.ftds");
 }
 

@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "ftncfm_core/test_support/file_bytes.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_models/policy_model.h"
 #include "ftncfm_models/test_support/tiny_model.h"
@@ -27,10 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using TrainClient = test::ActionTestClient<ftncfm_msgs::TrainPolicyAction>;
 
-std::string bytesOf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using ftncfm::test::fileBytes;
 
 // Its own master with the rostest's parameters (a training state every 20 steps) and the fixture.
 class TrainNodeFaults : public ::testing::Test {
@@ -124,8 +122,8 @@ TEST_F(TrainNodeFaults, AFileSizeLimitAbortsTheGoalAndKeepsThePreviousFiles) {
     ASSERT_EQ(client.run(goal, 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
         << client.result()->error;
   }
-  const std::string checkpoint = bytesOf(goal.checkpoint_path);
-  const std::string previous_state = bytesOf(state);
+  const std::string checkpoint = fileBytes(goal.checkpoint_path);
+  const std::string previous_state = fileBytes(state);
   ASSERT_FALSE(checkpoint.empty());
   ASSERT_FALSE(previous_state.empty());
   const std::string limit = "--fsize=" + std::to_string(checkpoint.size() / 2);
@@ -138,8 +136,8 @@ TEST_F(TrainNodeFaults, AFileSizeLimitAbortsTheGoalAndKeepsThePreviousFiles) {
   const std::string error = client.result()->error;
   EXPECT_NE(error.find("File too large"), std::string::npos) << error;
   EXPECT_NE(error.find(dir_.path().string()), std::string::npos) << "names no file: " << error;
-  EXPECT_TRUE(bytesOf(goal.checkpoint_path) == checkpoint) << "the previous checkpoint changed";
-  EXPECT_TRUE(bytesOf(state) == previous_state) << "the previous state changed";
+  EXPECT_TRUE(fileBytes(goal.checkpoint_path) == checkpoint) << "the previous checkpoint changed";
+  EXPECT_TRUE(fileBytes(state) == previous_state) << "the previous state changed";
   for (const auto& entry : fs::directory_iterator(dir_.path())) {
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
   }

@@ -94,4 +94,9 @@ class SyntheticBagWriter {
   std::unique_ptr<Impl> impl_;
 };
 
+// `count` bags in `folder` (created), bag k holding one episode shaped like `episode` with index k,
+// named episode0000.bag, episode0001.bag, ... (name order = index order); their paths in order.
+std::vector<std::string> writeOneEpisodeBags(const std::string& folder, uint32_t count,
+                                             SyntheticEpisode episode);
+
 }  // namespace ftncfm::ingest
