@@ -3,6 +3,8 @@
 #include <ATen/ATen.h>
 
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -59,8 +61,28 @@ influence::RegressionProblem makePolicyProblem(PolicyModel& model, const Dataset
   for (const auto& p : net.parameters()) problem.params.push_back(p);
   problem.size = static_cast<int64_t>(data.samples.size());
   problem.l2 = 0.0;  // AdamW's decoupled weight decay is not part of the loss
-  problem.predict = [&net, &encoder, &data](const at::Tensor& idx) {
-    return net.forward(encoder.encode(data, toSampleIndices(idx, data.samples.size())));
+  // The last batch encoded, reused while the same samples are asked for: a LiSSA step predicts
+  // its minibatch once per vector (difference or forward-mode J v) and once for its graph, so the
+  // encoding (pixels to floats, instruction tokens, state normalization) ran up to ten times a
+  // step. The net never writes to its inputs, so the reused tensors are the ones encode gives.
+  struct LastBatch {
+    std::mutex mutex;
+    std::vector<size_t> rows;
+    Batch batch;
+  };
+  auto last = std::make_shared<LastBatch>();
+  problem.predict = [&net, &encoder, &data, last](const at::Tensor& idx) {
+    std::vector<size_t> rows = toSampleIndices(idx, data.samples.size());
+    Batch batch;
+    {
+      std::lock_guard<std::mutex> lock(last->mutex);
+      if (!last->batch.images.defined() || rows != last->rows) {
+        last->batch = encoder.encode(data, rows);
+        last->rows = std::move(rows);
+      }
+      batch = last->batch;
+    }
+    return net.forward(batch);
   };
   problem.target = [targets, n = data.samples.size()](const at::Tensor& idx) {
     toSampleIndices(idx, n);  // range check with the same message as predict

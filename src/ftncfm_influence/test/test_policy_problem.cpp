@@ -30,6 +30,27 @@ torch::Tensor seededDirection(int64_t n, uint32_t seed) {
   return torch::from_blob(values.data(), {n}, torch::kFloat).clone();
 }
 
+// predict keeps the last batch it encoded (a LiSSA step asks for its minibatch many times): asked
+// for the same samples again, or for others and then the first again, it gives the outputs a
+// fresh encoding gives, bit for bit.
+TEST_F(PolicyProblemTest, PredictReusesTheLastEncodingOnlyForTheSameSamples) {
+  const auto problem = makePolicyProblem(model_, data_);
+  const std::vector<size_t> a = {0, 3, 5, 7}, b = {1, 2, 4, 8};
+  auto fresh = [&](const std::vector<size_t>& rows) {
+    return model_.net().forward(model_.encoder().encode(data_, rows));
+  };
+  auto index = [](const std::vector<size_t>& rows) {
+    std::vector<int64_t> r(rows.begin(), rows.end());
+    return torch::tensor(r, torch::kLong);
+  };
+  torch::NoGradGuard no_grad;
+  EXPECT_TRUE(torch::equal(problem.predict(index(a)), fresh(a)));
+  EXPECT_TRUE(torch::equal(problem.predict(index(a)), fresh(a)));  // reused
+  EXPECT_TRUE(torch::equal(problem.predict(index(b)), fresh(b)));  // others: encoded anew
+  EXPECT_FALSE(torch::equal(problem.predict(index(b)), fresh(a)));
+  EXPECT_TRUE(torch::equal(problem.predict(index(a)), fresh(a)));
+}
+
 TEST_F(PolicyProblemTest, BatchedScoresEqualExplicitPerSampleGradientDotProducts) {
   const auto problem = makePolicyProblem(model_, data_);
   ASSERT_EQ(problem.size, static_cast<int64_t>(data_.samples.size()));
