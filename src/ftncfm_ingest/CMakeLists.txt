@@ -103,11 +103,11 @@ if(CATKIN_ENABLE_TESTING)
     INGEST_NODE_BIN="$<TARGET_FILE:ingest_node>")
   add_dependencies(test_ingest_master_restart ingest_node)
 
-  # ingest_node cancelled and killed mid-goal, then launched again: its own master.
-  catkin_add_gtest(test_ingest_node_kill test/test_ingest_node_kill.cpp)
-  target_link_libraries(test_ingest_node_kill ftncfm_ingest_ros)
-  target_compile_definitions(test_ingest_node_kill PRIVATE INGEST_NODE_BIN="$<TARGET_FILE:ingest_node>")
-  add_dependencies(test_ingest_node_kill ingest_node)
+  # ingest_node cancelled, killed and under a restarted master mid-goal: its own master.
+  catkin_add_gtest(test_ingest_node_faults test/test_ingest_node_faults.cpp)
+  target_link_libraries(test_ingest_node_faults ftncfm_ingest_ros)
+  target_compile_definitions(test_ingest_node_faults PRIVATE INGEST_NODE_BIN="$<TARGET_FILE:ingest_node>")
+  add_dependencies(test_ingest_node_faults ingest_node)
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_ingest_defaults test/ingest_defaults.test test/test_ingest_defaults.cpp)

@@ -3,10 +3,12 @@
 // leaves the previous cache at its cache_path byte for byte (nothing half-written, no temporary);
 // the node killed with SIGKILL midway writes nothing, and the relaunched node given the same goal
 // writes the cache of an uninterrupted run byte for byte (the ingest starts over: it is short and
-// has no resume). The test runs its own master and the node.
+// has no resume); a goal running when the master restarts finishes, then the node exits to be
+// started again. The tests run their own master and the node.
 #include <ftncfm_msgs/IngestBagsAction.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <signal.h>
 
 #include <filesystem>
 #include <fstream>
@@ -18,6 +20,7 @@
 #include "ftncfm_core/test_support/file_bytes.h"
 #include "ftncfm_core/test_support/temp_dir.h"
 #include "ftncfm_ingest/synthetic_bag.h"
+#include "ftncfm_ros/master_watch.h"
 #include "ftncfm_ros/test_support/action_test_client.h"
 #include "ftncfm_ros/test_support/own_master.h"
 
@@ -42,11 +45,11 @@ bool startAndWaitForProgress(IngestClient& client, const ftncfm_msgs::IngestBags
       60.0);
 }
 
-class IngestNodeKill : public ::testing::Test {
+class IngestNodeFaults : public ::testing::Test {
  protected:
   // Enough bags that a goal is still reading them when its first progress arrives.
   static void SetUpTestSuite() {
-    dir_ = new test::TempDir("ingest_node_kill");
+    dir_ = new test::TempDir("ingest_node_faults");
     SyntheticEpisode episode;
     episode.steps = 12;
     episode.width = episode.height = 64;
@@ -84,9 +87,9 @@ class IngestNodeKill : public ::testing::Test {
   std::unique_ptr<test::ChildGroup> master_, node_;
   std::unique_ptr<IngestClient> client_;
 };
-test::TempDir* IngestNodeKill::dir_ = nullptr;
+test::TempDir* IngestNodeFaults::dir_ = nullptr;
 
-TEST_F(IngestNodeKill, ACancelledGoalLeavesThePreviousCacheWhole) {
+TEST_F(IngestNodeFaults, ACancelledGoalLeavesThePreviousCacheWhole) {
   const std::string cache = dir_->file("cancelled/data.ftds");
   ASSERT_EQ(client_->run(goal(cache), 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
       << client_->result()->error;
@@ -102,7 +105,7 @@ TEST_F(IngestNodeKill, ACancelledGoalLeavesThePreviousCacheWhole) {
   expectOnlyFile(dir_->file("cancelled"), "data.ftds");
 }
 
-TEST_F(IngestNodeKill, ARelaunchedNodeWritesTheUninterruptedCache) {
+TEST_F(IngestNodeFaults, ARelaunchedNodeWritesTheUninterruptedCache) {
   const std::string whole = dir_->file("whole/data.ftds");
   ASSERT_EQ(client_->run(goal(whole), 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
       << client_->result()->error;
@@ -123,9 +126,32 @@ TEST_F(IngestNodeKill, ARelaunchedNodeWritesTheUninterruptedCache) {
   expectOnlyFile(dir_->file("killed"), "data.ftds");
 }
 
+// The master killed and started again while a goal runs (the node held with SIGSTOP meanwhile, so
+// the goal is surely mid-ingest): the goal still SUCCEEDS with the uninterrupted cache, its result
+// reaching the client over the connection it has, and then the node, out of reach of the new
+// master, exits with kExitMasterRestarted to be started again.
+TEST_F(IngestNodeFaults, AGoalRunningWhenTheMasterRestartsFinishesThenTheNodeExits) {
+  const std::string whole = dir_->file("whole_restart/data.ftds");
+  ASSERT_EQ(client_->run(goal(whole), 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_->result()->error;
+  const std::string cache = dir_->file("restart/data.ftds");
+  ASSERT_TRUE(startAndWaitForProgress(*client_, goal(cache)));
+  node_->signal(SIGSTOP);
+  ASSERT_FALSE(client_->state().isDone()) << "the goal ended before the restart";
+  ASSERT_TRUE(test::restartOwnMaster(master_, 120.0)) << "the master did not restart";
+  node_->signal(SIGCONT);
+  ASSERT_TRUE(client_->wait(120.0)) << "no result after the restart";
+  EXPECT_EQ(client_->state(), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_->result()->error;
+  EXPECT_TRUE(fileBytes(cache) == fileBytes(whole)) << "the cache differs";
+  const auto status = node_->waitExit(60.0);
+  ASSERT_TRUE(status) << "the node still runs: " << fileBytes(dir_->file("ingest_node.log"));
+  EXPECT_EQ(*status, ftncfm_ros::kExitMasterRestarted);
+}
+
 }  // namespace
 }  // namespace ftncfm::ingest
 
 int main(int argc, char** argv) {
-  return ftncfm::test::runOwnMasterTests(argc, argv, "test_ingest_node_kill");
+  return ftncfm::test::runOwnMasterTests(argc, argv, "test_ingest_node_faults");
 }
