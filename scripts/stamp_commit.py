@@ -13,7 +13,11 @@ import sys
 def stamp(path, command, repo="."):
     commit = subprocess.run(["git", "-C", repo, "rev-parse", "HEAD"], check=True,
                             capture_output=True, text=True).stdout.strip()
-    dirty = subprocess.run(["git", "-C", repo, "status", "--porcelain", "--untracked-files=no"],
+    # The results file itself is not the source tree: rewriting a tracked one must not mark the
+    # commit dirty.
+    results = os.path.relpath(os.path.abspath(path), os.path.abspath(repo))
+    dirty = subprocess.run(["git", "-C", repo, "status", "--porcelain", "--untracked-files=no",
+                            "--", ".", ":(exclude)" + results],
                            check=True, capture_output=True, text=True).stdout.strip()
     with open(path) as f:
         result = json.load(f)

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Checks scripts/stamp_commit.py in a scratch git repository: the JSON keeps its keys and gains
-the HEAD commit and the command; a tracked file changed since HEAD marks the commit "-dirty";
+the HEAD commit and the command; a tracked file changed since HEAD marks the commit "-dirty",
+the results file itself does not;
 no temporary is left beside the file.
 Usage: test_stamp_commit.py [JUNIT_XML]"""
 import json
@@ -36,6 +37,14 @@ def problems():
             found.append(f"clean tree: {got}")
         if os.path.exists(results + ".tmp"):
             found.append("the temporary was left beside the file")
+        # A tracked results file rewritten by its bench is not a change of the source tree.
+        git(repo, "add", "bench.json")
+        git(repo, "commit", "-q", "-m", "results")
+        head = git(repo, "rev-parse", "HEAD")
+        json.dump({"seconds": 2.5}, open(results, "w"))
+        stamp(results, "make bench", repo)
+        if json.load(open(results)).get("commit") != head:
+            found.append("a rewritten tracked results file marked the commit dirty")
         open(tracked, "w").write("b\n")
         stamp(results, "again", repo)
         got = json.load(open(results))
