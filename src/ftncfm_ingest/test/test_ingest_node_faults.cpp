@@ -3,8 +3,9 @@
 // leaves the previous cache at its cache_path byte for byte (nothing half-written, no temporary);
 // the node killed with SIGKILL midway writes nothing, and the relaunched node given the same goal
 // writes the cache of an uninterrupted run byte for byte (the ingest starts over: it is short and
-// has no resume); a goal running when the master restarts finishes, then the node exits to be
-// started again. The tests run their own master and the node.
+// has no resume); past a file-size limit the goal is ABORTED and the previous cache kept; a goal
+// running when the master restarts finishes, then the node exits to be started again. The tests run
+// their own master and the node.
 #include <ftncfm_msgs/IngestBagsAction.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -64,10 +65,10 @@ class IngestNodeFaults : public ::testing::Test {
     ros::start();
     launch();
   }
-  void launch() {
-    node_ = std::make_unique<test::ChildGroup>(
-        std::vector<std::string>{INGEST_NODE_BIN, "__name:=ingest_node", "_serve_action:=true"},
-        dir_->file("ingest_node.log"));
+  // prefix: a command the node runs under (prlimit with a file-size limit).
+  void launch(std::vector<std::string> prefix = {}) {
+    prefix.insert(prefix.end(), {INGEST_NODE_BIN, "__name:=ingest_node", "_serve_action:=true"});
+    node_ = std::make_unique<test::ChildGroup>(prefix, dir_->file("ingest_node.log"));
     client_ = std::make_unique<IngestClient>("/ingest_node/ingest_bags");
     ASSERT_TRUE(client_->connect(120.0)) << fileBytes(dir_->file("ingest_node.log"));
   }
@@ -124,6 +125,27 @@ TEST_F(IngestNodeFaults, ARelaunchedNodeWritesTheUninterruptedCache) {
       << client_->result()->error;
   EXPECT_TRUE(fileBytes(cache) == fileBytes(whole)) << "the relaunched node's cache differs";
   expectOnlyFile(dir_->file("killed"), "data.ftds");
+}
+
+// Past a file-size limit (the node under `prlimit --fsize`, half the previous cache): the goal is
+// ABORTED naming the cache and the reason, the previous cache byte for byte, no temporary left,
+// and the node serves the next goal.
+TEST_F(IngestNodeFaults, AFileSizeLimitAbortsTheGoalAndKeepsThePreviousCache) {
+  const std::string cache = dir_->file("limited/data.ftds");
+  ASSERT_EQ(client_->run(goal(cache), 120.0), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_->result()->error;
+  const std::string previous = fileBytes(cache);
+  client_.reset();
+  node_->kill();
+  launch({"prlimit", "--fsize=" + std::to_string(previous.size() / 2)});
+  ASSERT_EQ(client_->run(goal(cache), 120.0), actionlib::SimpleClientGoalState::ABORTED)
+      << client_->state().toString();
+  const std::string error = client_->result()->error;
+  EXPECT_NE(error.find(cache), std::string::npos) << error;
+  EXPECT_NE(error.find("File too large"), std::string::npos) << error;
+  EXPECT_TRUE(fileBytes(cache) == previous) << "the previous cache changed";
+  expectOnlyFile(dir_->file("limited"), "data.ftds");
+  EXPECT_FALSE(node_->waitExit(0.0)) << "the node died instead of reporting";
 }
 
 // The master killed and started again while a goal runs (the node held with SIGSTOP meanwhile, so
