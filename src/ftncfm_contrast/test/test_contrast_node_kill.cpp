@@ -59,14 +59,7 @@ TEST(ContrastNodeKill, ARelaunchedNodeResumesFromItsJournalToTheSameRecords) {
     Client client("/contrast_node/refine_weights");
     ASSERT_TRUE(client.connect(120.0));
     client.send(goal);
-    ASSERT_TRUE(client.waitForFeedback(
-        [](const auto& feedback) {
-          for (const auto& f : feedback) {
-            if (f.progress.stage == "counterexamples" && f.progress.done >= 2) return true;
-          }
-          return false;
-        },
-        240.0));
+    ASSERT_TRUE(client.waitForProgress("counterexamples", 2, 240.0));
     ASSERT_FALSE(client.state().isDone()) << "the goal ended before the kill";
     node.kill();
   }

@@ -36,14 +36,7 @@ using ftncfm::test::fileBytes;
 // Sends the goal and waits for its first progress past zero: the goal is then mid-ingest.
 bool startAndWaitForProgress(IngestClient& client, const ftncfm_msgs::IngestBagsGoal& goal) {
   client.send(goal);
-  return client.waitForFeedback(
-      [](const auto& feedback) {
-        for (const auto& f : feedback) {
-          if (f.progress.stage == "ingest" && f.progress.done > 0) return true;
-        }
-        return false;
-      },
-      60.0);
+  return client.waitForProgress("ingest", 1, 60.0);
 }
 
 class IngestNodeFaults : public ::testing::Test {

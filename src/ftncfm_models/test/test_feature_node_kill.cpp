@@ -58,14 +58,7 @@ TEST(FeatureNodeKill, ARelaunchedNodeComputesTheSameFeatures) {
     FeatureClient client("/feature_node/compute_features");
     ASSERT_TRUE(client.connect(60.0));
     client.send(goal);
-    ASSERT_TRUE(client.waitForFeedback(
-        [](const auto& feedback) {
-          for (const auto& f : feedback) {
-            if (f.progress.stage == "features" && f.progress.done > 0) return true;
-          }
-          return false;
-        },
-        60.0));
+    ASSERT_TRUE(client.waitForProgress("features", 1, 60.0));
     ASSERT_FALSE(client.state().isDone()) << "the goal ended before the kill";
     node.kill();
   }

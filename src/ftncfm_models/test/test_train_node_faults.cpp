@@ -65,14 +65,7 @@ TEST_F(TrainNodeFaults, ARelaunchedNodeResumesToTheUninterruptedWeights) {
     ASSERT_TRUE(client.connect(60.0));
     client.send(goal);
     // Killed past the state written at step 40, well before the end.
-    ASSERT_TRUE(client.waitForFeedback(
-        [](const auto& feedback) {
-          for (const auto& f : feedback) {
-            if (f.progress.stage == "training" && f.progress.done >= 45) return true;
-          }
-          return false;
-        },
-        120.0));
+    ASSERT_TRUE(client.waitForProgress("training", 45, 120.0));
     ASSERT_FALSE(client.state().isDone()) << "the goal ended before the kill";
     node.kill();
   }

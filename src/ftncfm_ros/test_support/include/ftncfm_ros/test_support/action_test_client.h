@@ -77,6 +77,18 @@ class ActionTestClient {
       ros::WallDuration(0.01).sleep();
     }
   }
+  // Until a feedback of `stage` reports done >= at_least (for actions whose feedback is a
+  // `progress`): the goal is then known to be mid-run, for the tests that kill or cancel it there.
+  bool waitForProgress(const std::string& stage, uint64_t at_least, double timeout_s) {
+    return waitForFeedback(
+        [&](const std::vector<Feedback>& feedback) {
+          for (const auto& f : feedback) {
+            if (f.progress.stage == stage && f.progress.done >= at_least) return true;
+          }
+          return false;
+        },
+        timeout_s);
+  }
   bool waitForFeedback(size_t n, double timeout_s) {
     return waitForFeedback([n](const std::vector<Feedback>& f) { return f.size() >= n; },
                            timeout_s);
