@@ -201,6 +201,8 @@ def full_row(path):
         "episodes_per_task": full.get("episodes_per_task"),
         "dataset_id": full.get("dataset_id"), "commit": full.get("commit"),
         "source": "docs/results/full_data.json (make baseline, reporting range)",
+        # Every episode, where the baseline's summary kept them (older ones did not).
+        "per_seed": {s: {"outcomes": v["outcomes"]} for s, v in per_seed.items() if "outcomes" in v},
     }
 
 

@@ -109,6 +109,9 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_SOURCE_DIR}/../../docs/results/full_data.json
     ${PROJECT_SOURCE_DIR}/../ftncfm_models/config/train.yaml)
 
+  # The baseline's summary keeps every counted episode (docs/results/full_data.json, issue 10).
+  ftncfm_script_check(baseline full_data_results test_full_data_results.py)
+
   # The tables' statistics (paired t-test, McNemar) against independently computed values (issue 14).
   ftncfm_script_check(tables table_stats test_table_stats.py)
   ftncfm_script_check(tables tables_report test_tables_report.py)
