@@ -9,10 +9,11 @@
 # Parameters (environment): SEED_RANGE=reporting|development (scripts/seed_ranges.sh: training
 #   seeds and evaluation seed base; SEEDS overrides the training seeds), EPISODES=30
 #   CONTROL_EPISODES=10 THREADS=1 PARALLEL=3, the recipe LR BATCH MAX_STEPS EVAL_EVERY PATIENCE
-#   LR_DECAYS LR_DECAY_FACTOR LR_DECAY_LATEST_STEP AUGMENT GUIDE_FRACTION (defaults below = the
-#   recipe of record, docs/results.md), EVALUATE_BEFORE_DECAY=0 (1: also evaluate each seed's
-#   policy just before its first decay, the same run without the decay), STUDY=<range> (the
-#   output folder under data/full_data_baseline, so a lever's run does not reuse another's),
+#   LR_DECAYS LR_DECAY_FACTOR LR_DECAY_LATEST_STEP (defaults: scripts/train_recipe.sh) AUGMENT
+#   GUIDE_FRACTION (defaults below; together the recipe of record, docs/results.md),
+#   EVALUATE_BEFORE_DECAY=0 (1: also evaluate each seed's policy just before its first decay,
+#   the same run without the decay), STUDY=<range> (the output folder under
+#   data/full_data_baseline, so a lever's run does not reuse another's),
 #   EXTRA_TRAIN_ARGS (more ftncfm_train flags for a lever, e.g. "--film-condition ordered"),
 #   FTNCFM_DATA=data.
 set -eo pipefail
@@ -33,14 +34,9 @@ CONTROL_EPISODES="${CONTROL_EPISODES:-10}"
 # train more samples per second in total than one 2-thread run (small convs do not scale).
 THREADS="${THREADS:-1}"
 PARALLEL="${PARALLEL:-3}"
-LR="${LR:-5e-4}"
-BATCH="${BATCH:-64}"
-MAX_STEPS="${MAX_STEPS:-16000}"
-EVAL_EVERY="${EVAL_EVERY:-100}"
-PATIENCE="${PATIENCE:-20}"
-LR_DECAYS="${LR_DECAYS:-1}"
-LR_DECAY_FACTOR="${LR_DECAY_FACTOR:-0.1}"
-LR_DECAY_LATEST_STEP="${LR_DECAY_LATEST_STEP:-12000}"
+# shellcheck source=train_recipe.sh
+source "$root/scripts/train_recipe.sh"
+recipe_args
 AUGMENT="${AUGMENT:-0}"
 GUIDE_FRACTION="${GUIDE_FRACTION:-0.10}"
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
@@ -74,10 +70,7 @@ fi
 
 # EXTRA_TRAIN_ARGS is split into flags on purpose.
 # shellcheck disable=SC2206
-train_args=(--data "$cache" --threads "$THREADS" --lr "$LR" --batch "$BATCH"
-  --max-steps "$MAX_STEPS" --eval-every "$EVAL_EVERY" --patience "$PATIENCE"
-  --lr-decays "$LR_DECAYS" --lr-decay-factor "$LR_DECAY_FACTOR"
-  --lr-decay-latest-step "$LR_DECAY_LATEST_STEP"
+train_args=(--data "$cache" --threads "$THREADS" "${RECIPE_ARGS[@]}"
   ${EXTRA_TRAIN_ARGS:-}
   --augment-shift "$AUGMENT" --checkpoint-every 200 --log-every 100)
 
@@ -107,8 +100,8 @@ evaluate() {  # evaluate LABEL EPISODES ARGS...
 }
 
 first_seed="${SEEDS%% *}"
-log "3/6 policy seeds $SEEDS, $PARALLEL at a time (convergence rule: eval every $EVAL_EVERY," \
-  "patience $PATIENCE, cap $MAX_STEPS; progress in $out/seed*/train.log)"
+log "3/6 policy seeds $SEEDS, $PARALLEL at a time (${RECIPE_ARGS[*]};" \
+  "progress in $out/seed*/train.log)"
 running=0
 for seed in $SEEDS; do
   train "seed$seed" "$seed" &
