@@ -9,7 +9,7 @@
 #   WEIGHTS (stage-1 results, ftncfm / random_weights / topk), SEED_RANGE (development; the
 #   evaluation seeds), EPISODES (20), DISTILL_SEED (42), DISTILL_ARGS (more ftncfm_distill flags),
 #   EXTRA_TRAIN_ARGS (more ftncfm_train flags), THREADS (1). The recipe is the baseline's
-#   (scripts/full_data_baseline.sh; LR BATCH MAX_STEPS EVAL_EVERY PATIENCE LR_DECAYS
+#   (scripts/train_recipe.sh; LR BATCH MAX_STEPS EVAL_EVERY PATIENCE LR_DECAYS
 #   LR_DECAY_FACTOR LR_DECAY_LATEST_STEP override it). Writes OUT_DIR/{coreset/, coreset.ftds,
 #   seed<S>/{policy.ckpt, result.json, episodes.jsonl, evaluation.json}, row.json}.
 # Several seeds of one row may run at once (scripts/tables.sh does): the coreset is made once
@@ -29,6 +29,8 @@ THREADS="${THREADS:-1}"
 DISTILL_SEED="${DISTILL_SEED:-42}"
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 source "$root/scripts/pinned_kernels.sh"
+# shellcheck source=train_recipe.sh
+source "$root/scripts/train_recipe.sh"
 log() { echo "[coreset_row $(date +%H:%M:%S)] $*"; }
 mkdir -p "$out"
 exec 9>"$out/.row.lock"
@@ -63,12 +65,10 @@ flock -u 9
 # 3. The policy, with the full-data recipe, on every coreset sample.
 dir="$out/seed$seed"
 mkdir -p "$dir"
+recipe_args
 # shellcheck disable=SC2206
 train_args=(--data "$out/coreset.ftds" --validation-data "$DATASET" --threads "$THREADS"
-  --lr "${LR:-5e-4}" --batch "${BATCH:-64}" --max-steps "${MAX_STEPS:-16000}"
-  --eval-every "${EVAL_EVERY:-100}" --patience "${PATIENCE:-20}" --lr-decays "${LR_DECAYS:-1}"
-  --lr-decay-factor "${LR_DECAY_FACTOR:-0.1}" --lr-decay-latest-step "${LR_DECAY_LATEST_STEP:-12000}"
-  ${EXTRA_TRAIN_ARGS:-} --checkpoint-every 200 --log-every 100 --seed "$seed"
+  "${RECIPE_ARGS[@]}" ${EXTRA_TRAIN_ARGS:-} --checkpoint-every 200 --log-every 100 --seed "$seed"
   --out "$dir/policy.ckpt" --state "$dir/state.ckpt" --result "$dir/result.json")
 if [ -f "$dir/result.json" ] && [ -f "$dir/policy.ckpt" ]; then
   log "3/4 training seed $seed: kept"

@@ -35,6 +35,27 @@ void setWeight(ManifestEntry& entry, const RealTaskSet& real, size_t task, int64
   if (entry.has_weight) entry.weight = real.weights[task][r];
 }
 
+// The phrasing a synthetic sample is exported with: that of the real sample it started from
+// (init real_by_p), else of its nearest real sample; the synthetic set's one instruction per task
+// only where the real set kept no per-row texts. The recordings phrase every task 3-4 ways, and
+// the evaluator and the validation split draw a phrasing per episode, so a coreset with one
+// phrasing per task teaches the policy a quarter to a third of what it is asked (lab log 14).
+const std::string& exportedInstruction(const DistilledTask& task, const RealTaskSet& real, size_t t,
+                                       int64_t i) {
+  const SyntheticTask& s = task.synthetic;
+  if (t >= real.row_instructions.size() || real.row_instructions[t].empty()) return s.instruction;
+  const std::vector<std::string>& texts = real.row_instructions[t];
+  const auto k = static_cast<size_t>(i);
+  const int64_t row =
+      s.init_rows.size() == static_cast<size_t>(s.size()) ? s.init_rows[k] : task.nearest_rows[k];
+  if (row < 0 || static_cast<size_t>(row) >= texts.size()) {
+    throw std::invalid_argument("distilled task " + s.task + ": sample " + std::to_string(i) +
+                                " stands for real row " + std::to_string(row) + " of " +
+                                std::to_string(texts.size()));
+  }
+  return texts[static_cast<size_t>(row)];
+}
+
 }  // namespace
 
 Image quantizeImage(const at::Tensor& chw) {
@@ -73,14 +94,14 @@ Coreset coresetFromDistilled(const std::vector<DistilledTask>& tasks, const Real
       Sample sample;
       sample.id = coresetId(bag_basename, k);
       sample.task = s.task;
-      sample.obs.instruction = s.instruction;
+      sample.obs.instruction = exportedInstruction(task, real, t, i);
       sample.obs.image = quantizeImage(s.images[i]);
       sample.obs.state = rowOf(s.states, i);
       sample.action = rowOf(s.actions, i);
       ManifestEntry entry;
       entry.id = sample.id.str();
       entry.task = s.task;
-      entry.instruction = s.instruction;
+      entry.instruction = sample.obs.instruction;
       const int64_t nearest = task.nearest_rows[static_cast<size_t>(i)];
       setWeight(entry, real, t, nearest);
       entry.nearest_id = task.nearest_ids[static_cast<size_t>(i)];
@@ -141,25 +162,25 @@ std::string manifestJson(const CoresetManifest& m) {
                        {"init_real_id", e.init_id}});
   }
   json params = json::parse(m.params_json);
-  const json doc = {{"format", "ftncfm_coreset_manifest"},
-                    {"version", 1},
-                    {"method", m.method},
-                    {"ratio", m.ratio},
-                    {"seed", m.seed},
-                    {"parameters", params},
-                    {"dataset", {{"path", m.dataset_path}, {"id", m.dataset_id}}},
-                    {"guide_model", {{"path", m.model_path}, {"id", m.model_id}}},
-                    {"weights",
-                     {{"path", m.weights_path}, {"field", m.weight_field}, {"gamma", m.gamma}}},
-                    {"status", m.status},
-                    {"iterations", m.iterations},
-                    {"final_loss", m.final_loss},
-                    {"tasks", m.tasks},
-                    {"budgets", m.budgets},
-                    {"real_samples", m.real_samples},
-                    {"sample_count", m.samples.size()},
-                    {"bag", m.bag},
-                    {"samples", samples}};
+  const json doc = {
+      {"format", "ftncfm_coreset_manifest"},
+      {"version", 1},
+      {"method", m.method},
+      {"ratio", m.ratio},
+      {"seed", m.seed},
+      {"parameters", params},
+      {"dataset", {{"path", m.dataset_path}, {"id", m.dataset_id}}},
+      {"guide_model", {{"path", m.model_path}, {"id", m.model_id}}},
+      {"weights", {{"path", m.weights_path}, {"field", m.weight_field}, {"gamma", m.gamma}}},
+      {"status", m.status},
+      {"iterations", m.iterations},
+      {"final_loss", m.final_loss},
+      {"tasks", m.tasks},
+      {"budgets", m.budgets},
+      {"real_samples", m.real_samples},
+      {"sample_count", m.samples.size()},
+      {"bag", m.bag},
+      {"samples", samples}};
   return doc.dump(1) + "\n";
 }
 

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "ftncfm_core/dataset_cache.h"
 #include "ftncfm_core/test_support/temp_dir.h"
@@ -178,6 +179,47 @@ TEST_F(CoresetExportTest, SyntheticSetRoundTripsThroughIngest) {
   EXPECT_NEAR(second.at("probability").get<double>(),
               real_.tasks[0].probabilities[3].item<double>(), 1e-12);
   EXPECT_EQ(second.at("init_real_id"), real_.tasks[0].ids[1]);
+}
+
+TEST_F(CoresetExportTest, EverySampleKeepsThePhrasingOfTheRealSampleItStandsFor) {
+  // The recordings phrase a task several ways: give every other sample a second phrasing.
+  Dataset data = data_;
+  for (size_t i = 0; i < data.samples.size(); i += 2) data.samples[i].obs.instruction += " now";
+  RealDataOptions options;
+  options.image_width = options.image_height = 16;
+  options.weighting = RealWeighting::kUniform;
+  const RealTaskSet real = buildRealTasks(data, options);
+  ASSERT_EQ(real.tasks.size(), real_.tasks.size());
+  std::vector<DistilledTask> tasks = synthetic({4, 3});
+  tasks[1].synthetic.init_rows.clear();  // as a Gaussian init leaves it: the nearest row decides
+  const Coreset coreset = coresetFromDistilled(tasks, real, "coreset");
+  ASSERT_EQ(coreset.samples.size(), 7u);
+  std::vector<std::string> expected;
+  for (size_t t = 0; t < tasks.size(); ++t) {
+    const DistilledTask& task = tasks[t];
+    for (int64_t i = 0; i < task.synthetic.size(); ++i) {
+      const int64_t row = task.synthetic.init_rows.empty()
+                              ? task.nearest_rows[static_cast<size_t>(i)]
+                              : task.synthetic.init_rows[static_cast<size_t>(i)];
+      expected.push_back(real.row_instructions[t][static_cast<size_t>(row)]);
+    }
+  }
+  std::set<std::string> first_task(expected.begin(), expected.begin() + 4);
+  EXPECT_EQ(first_task.size(), 2u) << "the test needs both phrasings among task 0's samples";
+  for (size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(coreset.samples[k].obs.instruction, expected[k]) << "sample " << k;
+    EXPECT_EQ(coreset.entries[k].instruction, expected[k]) << "manifest entry " << k;
+  }
+  // And through the bag: what training reads.
+  const std::string out = dir_.file("phrasings");
+  exportCoreset(out, "coreset", coreset, data.state_names, CoresetManifest{});
+  const Dataset ingested = ingestCoreset(out + "/coreset.bag", data, 16).dataset;
+  const auto back = byId(ingested);
+  for (size_t k = 0; k < expected.size(); ++k) {
+    const std::string id = "coreset/" + std::to_string(k) + "/0";
+    ASSERT_EQ(back.count(id), 1u) << id;
+    EXPECT_EQ(back.at(id)->obs.instruction, expected[k]) << id;
+  }
 }
 
 TEST_F(CoresetExportTest, SelectedRealSamplesRoundTripExactly) {

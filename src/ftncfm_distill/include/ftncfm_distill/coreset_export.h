@@ -17,7 +17,7 @@ namespace distill {
 
 // One coreset sample as the manifest records it.
 struct ManifestEntry {
-  std::string id;           // the id ingest gives it: "<bag basename>/<k>/0"
+  std::string id;  // the id ingest gives it: "<bag basename>/<k>/0"
   std::string task;
   std::string instruction;
   // The weight w and probability p of the real sample it stands for: itself for a selection, the
@@ -25,9 +25,9 @@ struct ManifestEntry {
   bool has_weight = false;
   double weight = 0.0;
   double probability = 0.0;
-  std::string nearest_id;        // nearest real training sample of the task (itself: distance 0)
+  std::string nearest_id;         // nearest real training sample of the task (itself: distance 0)
   double nearest_distance = 0.0;  // Euclidean, between L2-normalized features
-  std::string init_id;           // NCFM: the real sample it started from ("" for Gaussian init)
+  std::string init_id;            // NCFM: the real sample it started from ("" for Gaussian init)
 };
 
 struct CoresetManifest {
@@ -58,6 +58,7 @@ struct Coreset {
 Image quantizeImage(const at::Tensor& chw);
 
 // Synthetic samples task by task; needs the nearest real samples (a finished run, not cancelled).
+// Each sample carries the instruction of the real row it started from (else its nearest one).
 Coreset coresetFromDistilled(const std::vector<DistilledTask>& tasks, const RealTaskSet& real,
                              const std::string& bag_basename);
 // The given rows (per task, into real.tasks[t]) of the real training samples, as recorded.

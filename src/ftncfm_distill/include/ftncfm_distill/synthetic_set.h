@@ -18,10 +18,12 @@ namespace distill {
 struct SyntheticTask {
   int64_t task_index = 0;  // the task every sample belongs to
   std::string task;
-  std::string instruction;  // every sample carries the task's instruction
-  at::Tensor images;        // [M, 3, H, W] float in [0, 1] (clamped after every step)
-  at::Tensor states;        // [M, S]
-  at::Tensor actions;       // [M, A]
+  // The task's most frequent phrasing: what the synthetic rows' features are computed with. The
+  // exported samples carry their init's (or nearest real sample's) own phrasing instead.
+  std::string instruction;
+  at::Tensor images;   // [M, 3, H, W] float in [0, 1] (clamped after every step)
+  at::Tensor states;   // [M, S]
+  at::Tensor actions;  // [M, A]
   // kRealByP: the real row each sample started from; empty for kGaussian.
   std::vector<int64_t> init_rows;
 
