@@ -13,8 +13,15 @@ checkout: `data/` is not in git and a new machine starts without it.
       a restored seed cannot be evaluated further; remove its file to run it again)
 
 Episode lines restored carry wall_s 0 (not kept). Writes are atomic.
+
+A unit is bound to the coreset it was trained on: save records the SHA-256 of the row's
+coreset/manifest.json and does not keep a seed whose training result is older than that manifest
+(it was trained on a coreset since made again); restore does not restore a unit into a row whose
+coreset/manifest.json is there and differs from the recorded one. A unit restored here (no
+result.json) is not saved again: its kept file is its source.
 """
 import argparse
+import hashlib
 import json
 import os
 import sys
@@ -71,6 +78,15 @@ def unpack(doc):
     return lines
 
 
+def manifest_sha256(row_dir):
+    """SHA-256 of the row's coreset/manifest.json, None when the row has no coreset here."""
+    path = os.path.join(row_dir, "coreset", "manifest.json")
+    if not os.path.exists(path):
+        return None
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
 def save(tables_dir, into):
     saved = 0
     for row in sorted(os.listdir(tables_dir)):
@@ -78,15 +94,22 @@ def save(tables_dir, into):
         if not row_json:
             continue
         settings = {k: v for k, v in row_json.items() if k != "seeds"}
+        manifest = os.path.join(tables_dir, row, "coreset", "manifest.json")
         for seed, entry in sorted(row_json["seeds"].items()):
             seed_dir = os.path.join(tables_dir, row, f"seed{seed}")
             jsonl = os.path.join(tables_dir, row, entry.get("episodes_jsonl", f"seed{seed}/episodes.jsonl"))
             report = load_json(os.path.join(seed_dir, "evaluation.json"))
-            if report is None or not os.path.exists(jsonl):
+            result = os.path.join(seed_dir, "result.json")
+            if report is None or not os.path.exists(jsonl) or not os.path.exists(result):
+                continue
+            if os.path.exists(manifest) and os.path.getmtime(manifest) > os.path.getmtime(result):
+                print(f"tables_rows: {row} seed {seed} was trained before its coreset was made "
+                      "again: not kept", file=sys.stderr)
                 continue
             doc = {"row": row, "seed": seed, "settings": settings,
                    "entry": {k: v for k, v in entry.items() if k != "report"}, "report": report,
-                   "episodes": pack(read_lines(jsonl))}
+                   "episodes": pack(read_lines(jsonl)),
+                   "coreset_manifest_sha256": manifest_sha256(os.path.join(tables_dir, row))}
             write_json(os.path.join(into, row, f"seed{seed}.json"), doc)
             saved += 1
     return saved
@@ -105,6 +128,13 @@ def restore(source, tables_dir):
             seed_dir = os.path.join(tables_dir, row, f"seed{seed}")
             if os.path.exists(os.path.join(seed_dir, "evaluation.json")):
                 continue  # what ran here wins over what was kept
+            here = manifest_sha256(os.path.join(tables_dir, row))
+            kept = doc.get("coreset_manifest_sha256")
+            if here and kept and here != kept:
+                print(f"tables_rows: {row} seed {seed} was kept from another coreset (manifest "
+                      f"{kept[:12]}, here {here[:12]}): not restored; delete {source}/{row} to "
+                      "drop it", file=sys.stderr)
+                continue
             os.makedirs(seed_dir, exist_ok=True)
             jsonl = os.path.join(seed_dir, "episodes.jsonl")
             with open(f"{jsonl}.tmp{os.getpid()}", "w") as f:

@@ -36,8 +36,19 @@ def make_row(root, name, outcomes):
             json.dump(report, f)
         row["seeds"][seed] = {"report": report, "train_steps": 500, "train_seconds": 60.0,
                               "stop_reason": "converged", "episodes_jsonl": f"seed{seed}/episodes.jsonl"}
+        with open(os.path.join(seed_dir, "result.json"), "w") as f:
+            json.dump({"steps": 500}, f)
     with open(os.path.join(root, name, "row.json"), "w") as f:
         json.dump(row, f)
+
+
+def write_manifest(row_dir, text, mtime=None):
+    path = os.path.join(row_dir, "coreset", "manifest.json")
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(text)
+    if mtime is not None:
+        os.utime(path, (mtime, mtime))
 
 
 def problems():
@@ -81,6 +92,26 @@ def problems():
         if sorted(row["seeds"]) != ["101", "202"] or row["seeds"]["101"]["train_steps"] != 777:
             found.append(f"partial row after restore: {sorted(row['seeds'])}, "
                          f"seed 101 steps {row['seeds']['101']['train_steps']}")
+
+        # Units are bound to their coreset: one kept from coreset A is not restored into a row
+        # whose coreset is B, and a seed trained before its coreset was made again is not kept.
+        bound, kept_a, other = (os.path.join(tmp, d) for d in ("bound", "kept_a", "other"))
+        make_row(bound, "ftncfm_5", {"101": {TASKS[0]: [True, False, True]}})
+        write_manifest(os.path.join(bound, "ftncfm_5"), '{"coreset": "A"}', mtime=1000)
+        if save(bound, kept_a) != 1:
+            found.append("a unit trained after its coreset was made was not kept")
+        os.makedirs(os.path.join(other, "ftncfm_5"))
+        write_manifest(os.path.join(other, "ftncfm_5"), '{"coreset": "B"}')
+        if restore(kept_a, other) != []:
+            found.append("a unit of coreset A was restored into a row with coreset B")
+        write_manifest(os.path.join(other, "ftncfm_5"), '{"coreset": "A"}')
+        if restore(kept_a, other) != ["ftncfm_5:101"]:
+            found.append("a unit of coreset A was not restored into a row with coreset A")
+        write_manifest(os.path.join(bound, "ftncfm_5"), '{"coreset": "B"}')  # made again, now
+        if save(bound, os.path.join(tmp, "kept_b")) != 0:
+            found.append("a unit trained before its coreset was made again was kept")
+        if save(other, os.path.join(tmp, "kept_c")) != 0:
+            found.append("a restored unit (no result.json) was saved again")
     return found
 
 
