@@ -31,35 +31,15 @@ export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 source "$root/scripts/pinned_kernels.sh"
 # shellcheck source=train_recipe.sh
 source "$root/scripts/train_recipe.sh"
+# shellcheck source=make_coreset.sh
+source "$root/scripts/make_coreset.sh"
 log() { echo "[coreset_row $(date +%H:%M:%S)] $*"; }
 mkdir -p "$out"
 exec 9>"$out/.row.lock"
 
-# 1. The coreset. DISTILL_ARGS is split into flags on purpose.
-# shellcheck disable=SC2206
-distill_args=(--dataset "$DATASET" --method "$method" --ratio "$ratio" --seed "$DISTILL_SEED"
-  --threads "$THREADS" --out "$out/coreset" --checkpoint "$out/distill.ckpt" ${DISTILL_ARGS:-})
-[ -n "${GUIDE:-}" ] && distill_args+=(--guide "$GUIDE")
-[ -n "${WEIGHTS:-}" ] && distill_args+=(--weights "$WEIGHTS")
+# 1-2. The coreset and its ingest, made once under the lock.
 flock 9
-if [ -f "$out/coreset/manifest.json" ]; then
-  log "1/4 coreset: $out/coreset kept"
-else
-  log "1/4 coreset: $method at $ratio -> $out/coreset"
-  start=$(date +%s.%N)
-  "$bin/ftncfm_distill/ftncfm_distill" "${distill_args[@]}" 2>&1 | tr '\r' '\n' |
-    grep -v '^iteration' >>"$out/distill.log" || { tail "$out/distill.log"; exit 1; }
-  /usr/bin/python3 -c "print($(date +%s.%N) - $start)" >"$out/distill_seconds.txt"
-fi
-
-# 2. Its bag through the normal ingest, at the model's input size (the bag is already at it).
-if [ -f "$out/coreset.ftds" ] && [ "$out/coreset.ftds" -nt "$out/coreset/manifest.json" ]; then
-  log "2/4 ingest: $out/coreset.ftds kept"
-else
-  log "2/4 ingest -> $out/coreset.ftds"
-  "$bin/ftncfm_ingest/ftncfm_ingest" -o "$out/coreset.ftds" --segmentation markers \
-    "$out/coreset/coreset.bag" >>"$out/ingest.log" 2>&1 || { tail "$out/ingest.log"; exit 1; }
-fi
+make_coreset "$out" "$method" "$ratio"
 flock -u 9
 
 # 3. The policy, with the full-data recipe, on every coreset sample.

@@ -28,20 +28,11 @@ source "$root/scripts/pinned_kernels.sh"
 # shellcheck source=train_recipe.sh
 source "$root/scripts/train_recipe.sh"
 MAX_STEPS="$STEPS" recipe_args
+# shellcheck source=make_coreset.sh
+source "$root/scripts/make_coreset.sh"
+log() { echo "[screen_coreset $(date +%H:%M:%S)] $*" >&2; }
 mkdir -p "$out"
-if [ ! -f "$out/coreset/manifest.json" ]; then
-  # shellcheck disable=SC2206
-  args=(--dataset "$DATASET" --method "$method" --ratio "$ratio" --seed "${DISTILL_SEED:-42}"
-    --threads "$THREADS" --out "$out/coreset" --checkpoint "$out/distill.ckpt" ${DISTILL_ARGS:-})
-  [ -n "${GUIDE:-}" ] && args+=(--guide "$GUIDE")
-  [ -n "${WEIGHTS:-}" ] && args+=(--weights "$WEIGHTS")
-  "$bin/ftncfm_distill/ftncfm_distill" "${args[@]}" 2>&1 | tr '\r' '\n' |
-    grep -v '^iteration' >>"$out/distill.log" || { tail "$out/distill.log"; exit 1; }
-fi
-if [ ! -f "$out/coreset.ftds" ] || [ "$out/coreset/manifest.json" -nt "$out/coreset.ftds" ]; then
-  "$bin/ftncfm_ingest/ftncfm_ingest" -o "$out/coreset.ftds" --segmentation markers \
-    "$out/coreset/coreset.bag" >>"$out/ingest.log" 2>&1 || { tail "$out/ingest.log"; exit 1; }
-fi
+make_coreset "$out" "$method" "$ratio"
 for seed in "$@"; do
   dir="$out/screen$seed"
   mkdir -p "$dir"
