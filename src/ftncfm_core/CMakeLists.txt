@@ -44,7 +44,8 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 
 if(CATKIN_ENABLE_TESTING)
   foreach(test_name test_sample test_dataset_cache test_checksum test_image_resize
-      test_shard_scheduler test_subprocess test_line_journal test_blob_cache)
+      test_shard_scheduler test_subprocess test_line_journal test_blob_cache
+      test_sampling_probabilities)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_include_directories(${test_name} PRIVATE test_support/include)
     target_link_libraries(${test_name} ftncfm_core gtest_main)

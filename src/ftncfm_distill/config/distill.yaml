@@ -10,6 +10,8 @@ seed: 42                 # every random choice (a goal's seed is used unless use
 guide_path: ""           # guide checkpoint (the frozen feature network) when a goal names none
 weight_field: base_score # base_score (stage 1) | refined_weight (stage 2)
 gamma: 0.05              # uniform floor of the weights-to-probabilities mapping, [0, 1]
+probability_mapping: clip # weights to p per task: clip (max(w, 0)) | shift_min (w - min) | softmax
+temperature: 1.0         # softmax only, > 0, in units of the task's weight std (docs/algorithm.md)
 independent_tasks: false # true: each task distilled on its own (own psi, seed, plateau rule);
                          # needed by distill_workers, and the result is then the same wherever
                          # each task ran

@@ -162,25 +162,29 @@ std::string manifestJson(const CoresetManifest& m) {
                        {"init_real_id", e.init_id}});
   }
   json params = json::parse(m.params_json);
-  const json doc = {
-      {"format", "ftncfm_coreset_manifest"},
-      {"version", 1},
-      {"method", m.method},
-      {"ratio", m.ratio},
-      {"seed", m.seed},
-      {"parameters", params},
-      {"dataset", {{"path", m.dataset_path}, {"id", m.dataset_id}}},
-      {"guide_model", {{"path", m.model_path}, {"id", m.model_id}}},
-      {"weights", {{"path", m.weights_path}, {"field", m.weight_field}, {"gamma", m.gamma}}},
-      {"status", m.status},
-      {"iterations", m.iterations},
-      {"final_loss", m.final_loss},
-      {"tasks", m.tasks},
-      {"budgets", m.budgets},
-      {"real_samples", m.real_samples},
-      {"sample_count", m.samples.size()},
-      {"bag", m.bag},
-      {"samples", samples}};
+  const json doc = {{"format", "ftncfm_coreset_manifest"},
+                    {"version", 1},
+                    {"method", m.method},
+                    {"ratio", m.ratio},
+                    {"seed", m.seed},
+                    {"parameters", params},
+                    {"dataset", {{"path", m.dataset_path}, {"id", m.dataset_id}}},
+                    {"guide_model", {{"path", m.model_path}, {"id", m.model_id}}},
+                    {"weights",
+                     {{"path", m.weights_path},
+                      {"field", m.weight_field},
+                      {"gamma", m.gamma},
+                      {"mapping", m.probability_mapping},
+                      {"temperature", m.temperature}}},
+                    {"status", m.status},
+                    {"iterations", m.iterations},
+                    {"final_loss", m.final_loss},
+                    {"tasks", m.tasks},
+                    {"budgets", m.budgets},
+                    {"real_samples", m.real_samples},
+                    {"sample_count", m.samples.size()},
+                    {"bag", m.bag},
+                    {"samples", samples}};
   return doc.dump(1) + "\n";
 }
 

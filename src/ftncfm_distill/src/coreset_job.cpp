@@ -1,6 +1,7 @@
 #include "ftncfm_distill/coreset_job.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -86,8 +87,13 @@ void validate(const CoresetJobSpec& spec, bool weights_file_pending) {
                                 std::to_string(spec.params.ratio));
   }
   if (spec.threads <= 0) throw std::invalid_argument("threads must be positive");
-  if (!(spec.gamma >= 0.0 && spec.gamma <= 1.0)) {
-    throw std::invalid_argument("gamma must lie in [0, 1], got " + std::to_string(spec.gamma));
+  if (!(spec.probabilities.gamma >= 0.0 && spec.probabilities.gamma <= 1.0)) {
+    throw std::invalid_argument("gamma must lie in [0, 1], got " +
+                                std::to_string(spec.probabilities.gamma));
+  }
+  if (!(spec.probabilities.temperature > 0.0 && std::isfinite(spec.probabilities.temperature))) {
+    throw std::invalid_argument("temperature must be positive, got " +
+                                std::to_string(spec.probabilities.temperature));
   }
   if (spec.weight_field != "base_score" && spec.weight_field != "refined_weight") {
     throw std::invalid_argument("unknown weight field '" + spec.weight_field +
@@ -194,7 +200,7 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
     options.image_height = data.samples.front().obs.image.height;
   }
   options.weights = weights.get();
-  options.gamma = spec.gamma;
+  options.probabilities = spec.probabilities;
   options.seed = spec.params.seed;
   options.weighting = spec.method == "ftncfm"           ? RealWeighting::kWeights
                       : spec.method == "random_weights" ? RealWeighting::kPermuted
@@ -215,7 +221,9 @@ CoresetJobResult runCoresetJob(const CoresetJobSpec& spec, const CoresetJobCallb
   manifest.model_id = spec.guide_path.empty() ? "" : fileChecksum(spec.guide_path);
   manifest.weights_path = spec.weights_path;
   manifest.weight_field = weights ? spec.weight_field : "";
-  manifest.gamma = weights ? spec.gamma : 0.0;
+  manifest.gamma = weights ? spec.probabilities.gamma : 0.0;
+  manifest.probability_mapping = weights ? toString(spec.probabilities.mapping) : "";
+  manifest.temperature = weights ? spec.probabilities.temperature : 0.0;
   for (const auto& task : real.tasks) {
     manifest.tasks.push_back(task.task);
     manifest.real_samples += task.size();

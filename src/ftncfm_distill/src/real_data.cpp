@@ -141,7 +141,7 @@ RealTaskSet buildRealTasks(const Dataset& data, const RealDataOptions& options,
     if (options.weighting == RealWeighting::kUniform) {
       p.assign(static_cast<size_t>(n), 1.0 / static_cast<double>(n));
     } else {
-      p = samplingProbabilities(weights, options.gamma);
+      p = samplingProbabilities(weights, options.probabilities);
       if (options.weighting == RealWeighting::kPermuted) {
         const auto order =
             permutation(p.size(), deriveSeed(options.seed, SeedStream::kPermuteWeights,

@@ -1,5 +1,6 @@
-// The pieces between a data set and the distiller: weights file, weights to probabilities, real
-// task data from the training split, the selection baselines.
+// The pieces between a data set and the distiller: weights file, real task data from the training
+// split (with its p), the selection baselines. The weights-to-p mapping itself: ftncfm_core's
+// test_sampling_probabilities.
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
 
@@ -27,25 +28,6 @@ RealDataOptions sixteen(RealWeighting weighting = RealWeighting::kUniform,
   options.weighting = weighting;
   options.weights = weights;
   return options;
-}
-
-TEST(SamplingProbabilities, ClipNormalizeAndFloor) {
-  // positive mass 1 + 3 = 4: p = 0.95 * (0.25, 0, 0.75, 0) + 0.05 / 4
-  const auto p = samplingProbabilities({1.0, -2.0, 3.0, 0.0}, 0.05);
-  ASSERT_EQ(p.size(), 4u);
-  EXPECT_DOUBLE_EQ(p[0], 0.95 * 0.25 + 0.0125);
-  EXPECT_DOUBLE_EQ(p[1], 0.0125);
-  EXPECT_DOUBLE_EQ(p[2], 0.95 * 0.75 + 0.0125);
-  EXPECT_DOUBLE_EQ(p[3], 0.0125);
-  EXPECT_NEAR(std::accumulate(p.begin(), p.end(), 0.0), 1.0, 1e-15);
-  for (double v : samplingProbabilities({-1.0, -2.0, 0.0}, 0.05)) EXPECT_DOUBLE_EQ(v, 1.0 / 3.0);
-  const auto no_floor = samplingProbabilities({2.0, 0.0}, 0.0);
-  EXPECT_DOUBLE_EQ(no_floor[0], 1.0);
-  EXPECT_DOUBLE_EQ(no_floor[1], 0.0);
-  EXPECT_TRUE(samplingProbabilities({}, 0.05).empty());
-  EXPECT_THROW(samplingProbabilities({1.0}, 1.5), std::invalid_argument);
-  EXPECT_THROW(samplingProbabilities({1.0}, -0.1), std::invalid_argument);
-  EXPECT_THROW(samplingProbabilities({NAN}, 0.05), std::invalid_argument);
 }
 
 TEST(SampleWeights, ReadsTheResultsFileAndRefusesBadOnes) {
@@ -111,7 +93,8 @@ TEST(RealData, TrainingSplitOnlyTasksByNameRowsInDataOrder) {
       for (size_t d = 0; d < s.action.size(); ++d) {
         EXPECT_EQ(task.actions[row][static_cast<int64_t>(d)].item<float>(), s.action[d]);
       }
-      EXPECT_FLOAT_EQ(task.probabilities[row].item<float>(), 1.0f / static_cast<float>(task.size()));
+      EXPECT_FLOAT_EQ(task.probabilities[row].item<float>(),
+                      1.0f / static_cast<float>(task.size()));
     }
     EXPECT_TRUE(set.weights[t].empty());
     rows += static_cast<size_t>(task.size());
@@ -138,7 +121,8 @@ TEST(RealData, ProbabilitiesFromWeightsPerTaskAndPermuted) {
   const SampleWeights weights = readSampleWeights(path);
   EXPECT_THROW(buildRealTasks(data, sixteen(RealWeighting::kWeights)), std::invalid_argument);
 
-  const RealTaskSet set = buildRealTasks(data, sixteen(RealWeighting::kWeights, &weights), datasetId(data));
+  const RealTaskSet set =
+      buildRealTasks(data, sixteen(RealWeighting::kWeights, &weights), datasetId(data));
   for (size_t t = 0; t < set.tasks.size(); ++t) {
     std::vector<double> w;
     for (const auto& id : set.tasks[t].ids) w.push_back(weights.by_id.at(id));

@@ -39,6 +39,8 @@ struct CoresetManifest {
   std::string model_path, model_id;
   std::string weights_path, weight_field;  // "" when uniform
   double gamma = 0.0;                      // the floor used on the weights
+  std::string probability_mapping;         // clip, shift_min or softmax ("" when uniform)
+  double temperature = 0.0;                // softmax's (recorded for every mapping)
   std::string status;                      // iteration_cap, plateau or selection
   int64_t iterations = 0;
   double final_loss = 0.0;

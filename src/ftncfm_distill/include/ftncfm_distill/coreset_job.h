@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/sampling_probabilities.h"
 #include "ftncfm_distill/distill_params.h"
 #include "ftncfm_distill/task_distillation.h"
 
@@ -28,7 +29,7 @@ struct CoresetJobSpec {
   std::string guide_path;    // guide checkpoint (required by the NCFM methods)
   std::string weights_path;  // influence results (required by ftncfm, random_weights, topk)
   std::string weight_field = "base_score";
-  double gamma = 0.05;  // uniform floor of the weights-to-probabilities mapping
+  ProbabilityMappingParams probabilities;  // weights to p: mapping, floor gamma, temperature
   std::string method = "ftncfm";
   std::string out_dir;  // required
   int threads = 1;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ftncfm_core/dataset.h"
+#include "ftncfm_core/sampling_probabilities.h"
 #include "ftncfm_distill/real_task_data.h"
 #include "ftncfm_distill/sample_weights.h"
 
@@ -28,9 +29,9 @@ struct RealDataOptions {
   int image_height = 0;
   RealWeighting weighting = RealWeighting::kUniform;
   const SampleWeights* weights =
-      nullptr;          // required unless kUniform; must cover every training sample
-  double gamma = 0.05;  // the uniform floor of samplingProbabilities
-  uint64_t seed = 42;   // kPermuted's shuffle (deriveSeed(seed, kPermuteWeights, t))
+      nullptr;  // required unless kUniform; must cover every training sample
+  ProbabilityMappingParams probabilities;  // the weights-to-p mapping (samplingProbabilities)
+  uint64_t seed = 42;  // kPermuted's shuffle (deriveSeed(seed, kPermuteWeights, t))
 };
 
 // The real side of every task, tasks in order of name (task_index = position), rows in data set

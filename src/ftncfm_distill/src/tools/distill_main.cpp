@@ -38,6 +38,10 @@ options:
   --weights FILE         stage-1 influence results JSON
   --weight-field NAME    base_score (default) or refined_weight
   --gamma G              uniform floor of the weights' probabilities (default 0.05)
+  --probability-mapping M
+                         weights to p per task: clip (default; max(w, 0)), shift_min (w - min)
+                         or softmax (at the temperature, in units of the task's weight std)
+  --temperature T        softmax's temperature, > 0 (default 1.0)
   --method METHOD        see above (default ftncfm)
   --ratio R              synthetic / real samples, in (0, 1] (default 0.05)
   --out DIR              output directory (created)
