@@ -117,6 +117,31 @@ TEST_F(DistillCliTest, EveryMethodWritesTheBudgetedSampleCount) {
   EXPECT_EQ(uniform.status, 0) << uniform.output;
 }
 
+// SPEC.md's alternative weights-to-p mappings reach the draw and are recorded in the manifest.
+TEST_F(DistillCliTest, TheProbabilityMappingIsUsedAndRecorded) {
+  std::map<std::string, nlohmann::json> manifests;
+  for (const std::string mapping : {"clip", "softmax"}) {
+    const std::string out = dir_->file("mapping_" + mapping);
+    const CliRun r = run(common() + " --weights " + weights_ +
+                         " --method ftncfm --ratio 0.2 --iterations 1 --probability-mapping " +
+                         mapping + " --temperature 0.5 --out " + out);
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::ifstream in(out + "/manifest.json");
+    manifests[mapping] = nlohmann::json::parse(in);
+    EXPECT_EQ(manifests[mapping].at("weights").at("mapping"), mapping);
+    EXPECT_EQ(manifests[mapping].at("weights").at("temperature"), 0.5);
+  }
+  // The same weights give other probabilities under softmax than under clip.
+  bool differs = false;
+  const auto& clip = manifests["clip"].at("samples");
+  const auto& softmax = manifests["softmax"].at("samples");
+  ASSERT_EQ(clip.size(), softmax.size());
+  for (size_t i = 0; i < clip.size(); ++i) {
+    differs = differs || clip[i].at("probability") != softmax[i].at("probability");
+  }
+  EXPECT_TRUE(differs);
+}
+
 // The product's promise in miniature: the coreset bag is data like any other. The project's own
 // ingest command reads it at the model's size, and its own training command trains a policy on
 // all of it, validating on the source data set's validation split.
@@ -175,6 +200,8 @@ TEST_F(DistillCliTest, HelpAndBadArgumentsDoNoWork) {
       {" --method uniform_ncfm --iterations 0", "max_iterations must be positive"},
       {" --method uniform_ncfm --psi-lr inf", "--psi-lr: bad value 'inf' (not a number)"},
       {" --method uniform_ncfm --device tpu", "device 'tpu' is not a device"},
+      {" --method random --probability-mapping exp", "unknown probability mapping 'exp'"},
+      {" --method random --temperature 0", "temperature must be positive"},
   };
   for (const auto& [arguments, reason] : bad) {
     SCOPED_TRACE(arguments);
