@@ -310,6 +310,84 @@ double meanAbsoluteLaplacian(const Image& image) {
   return sum / (255.0 * static_cast<double>(count));
 }
 
+void VectorDrift::add(const std::vector<float>& synthetic, const std::vector<float>& init) {
+  if (synthetic.size() != init.size()) {
+    throw std::invalid_argument("VectorDrift: a synthetic vector of size " +
+                                std::to_string(synthetic.size()) + " against an init of size " +
+                                std::to_string(init.size()));
+  }
+  if (count_ == 0) {
+    abs_difference_.assign(init.size(), 0.0);
+    flips_.assign(init.size(), 0.0);
+  } else if (init.size() != abs_difference_.size()) {
+    throw std::invalid_argument("VectorDrift: vectors of size " + std::to_string(init.size()) +
+                                " after " + std::to_string(abs_difference_.size()));
+  }
+  for (size_t d = 0; d < init.size(); ++d) {
+    abs_difference_[d] += std::abs(static_cast<double>(synthetic[d]) - init[d]);
+    if (static_cast<double>(synthetic[d]) * init[d] < 0.0) flips_[d] += 1.0;
+  }
+  ++count_;
+}
+
+std::vector<double> VectorDrift::meanAbsDifferenceInStd(const std::vector<double>& stds) const {
+  if (count_ > 0 && stds.size() != abs_difference_.size()) {
+    throw std::invalid_argument("VectorDrift: " + std::to_string(stds.size()) + " stds for " +
+                                std::to_string(abs_difference_.size()) + " dimensions");
+  }
+  std::vector<double> result(abs_difference_.size());
+  for (size_t d = 0; d < result.size(); ++d) {
+    const double scale = stds[d] > 0.0 ? stds[d] : 1.0;
+    result[d] = abs_difference_[d] / static_cast<double>(count_) / scale;
+  }
+  return result;
+}
+
+std::vector<double> VectorDrift::signFlipFraction() const {
+  std::vector<double> result(flips_.size());
+  for (size_t d = 0; d < result.size(); ++d) result[d] = flips_[d] / static_cast<double>(count_);
+  return result;
+}
+
+namespace {
+
+// Population std per dimension over the training samples' vectors that `field` picks.
+template <typename Field>
+std::vector<double> trainingStds(const Dataset& data, Field field) {
+  std::vector<double> sum, sum_sq;
+  size_t n = 0;
+  for (size_t i : data.train_indices) {
+    const std::vector<float>& v = field(data.samples.at(i));
+    if (n == 0) {
+      sum.assign(v.size(), 0.0);
+      sum_sq.assign(v.size(), 0.0);
+    }
+    if (v.size() != sum.size()) throw std::invalid_argument("trainingStds: ragged vectors");
+    for (size_t d = 0; d < v.size(); ++d) {
+      sum[d] += v[d];
+      sum_sq[d] += static_cast<double>(v[d]) * v[d];
+    }
+    ++n;
+  }
+  std::vector<double> stds(sum.size());
+  for (size_t d = 0; d < stds.size(); ++d) {
+    const double mean = sum[d] / static_cast<double>(n);
+    stds[d] = std::sqrt(std::max(0.0, sum_sq[d] / static_cast<double>(n) - mean * mean));
+  }
+  return stds;
+}
+
+}  // namespace
+
+std::vector<double> trainingStateStds(const Dataset& data) {
+  return trainingStds(data,
+                      [](const Sample& s) -> const std::vector<float>& { return s.obs.state; });
+}
+
+std::vector<double> trainingActionStds(const Dataset& data) {
+  return trainingStds(data, [](const Sample& s) -> const std::vector<float>& { return s.action; });
+}
+
 CoresetMontageResult makeCoresetMontage(const CoresetMontageSpec& spec) {
   const MontageManifest manifest = readMontageManifest(spec.manifest_path);
   if (manifest.samples.empty()) {
@@ -369,6 +447,7 @@ CoresetMontageResult makeCoresetMontage(const CoresetMontageSpec& spec) {
   struct Drift {
     double from_init = 0.0, laplacian_synthetic = 0.0, laplacian_init = 0.0;
     size_t count = 0;
+    VectorDrift state, action;
   };
   std::map<std::string, Drift> drift;
   for (const MontageSample& s : manifest.samples) {
@@ -377,13 +456,19 @@ CoresetMontageResult makeCoresetMontage(const CoresetMontageSpec& spec) {
         imageOf(coreset, coreset_index, s.id, "the synthetic sample", spec.coreset_path);
     const Image& init =
         imageOf(data, data_index, s.init_id, "init_real_id of " + s.id, spec.dataset_path);
-    if (synthetic.width != init.width || synthetic.height != init.height) continue;
     Drift& d = drift[taskFamily(s.task)];
+    const Sample& synthetic_sample = coreset.samples[coreset_index.at(s.id)];
+    const Sample& init_sample = data.samples[data_index.at(s.init_id)];
+    d.state.add(synthetic_sample.obs.state, init_sample.obs.state);
+    d.action.add(synthetic_sample.action, init_sample.action);
+    if (synthetic.width != init.width || synthetic.height != init.height) continue;
     d.from_init += meanAbsoluteDifference(synthetic, init);
     d.laplacian_synthetic += meanAbsoluteLaplacian(synthetic);
     d.laplacian_init += meanAbsoluteLaplacian(init);
     ++d.count;
   }
+  const std::vector<double> state_stds = trainingStateStds(data);
+  const std::vector<double> action_stds = trainingActionStds(data);
   nlohmann::ordered_json families = nlohmann::ordered_json::object();
   for (const MontageFamily& f : result.families) {
     families[f.family] = {{"samples", f.samples},
@@ -397,11 +482,18 @@ CoresetMontageResult makeCoresetMontage(const CoresetMontageSpec& spec) {
       families[f.family]["mean_abs_laplacian_synthetic"] = d.laplacian_synthetic / n;
       families[f.family]["mean_abs_laplacian_init"] = d.laplacian_init / n;
     }
+    if (d.state.count() > 0) {
+      families[f.family]["state_drift_in_std"] = d.state.meanAbsDifferenceInStd(state_stds);
+      families[f.family]["action_drift_in_std"] = d.action.meanAbsDifferenceInStd(action_stds);
+      families[f.family]["action_sign_flip_fraction"] = d.action.signFlipFraction();
+    }
   }
   const nlohmann::ordered_json summary = {{"montage", spec.out_path},
                                           {"width", result.montage.image.width},
                                           {"height", result.montage.image.height},
                                           {"seed", spec.seed},
+                                          {"state_names", data.state_names},
+                                          {"action_names", data.action_names},
                                           {"families", families}};
   result.summary_json = summary.dump();
   return result;

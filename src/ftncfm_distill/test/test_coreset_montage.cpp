@@ -336,5 +336,75 @@ TEST(CoresetMontage, DriftFigures) {
   EXPECT_THROW(meanAbsoluteDifference(a, small), std::invalid_argument);
 }
 
+// VectorDrift by hand: differences 1 and 3 (mean 2) over a std of 4 -> 0.5; a dimension of std 0
+// keeps the raw mean; a sign flip only where the product is negative (a zero is none).
+TEST(CoresetMontage, VectorDriftByHand) {
+  VectorDrift drift;
+  drift.add({1.0f, -2.0f, 0.0f}, {0.0f, 1.0f, 3.0f});
+  drift.add({-3.0f, 1.0f, 5.0f}, {0.0f, 2.0f, -1.0f});
+  EXPECT_EQ(drift.count(), 2u);
+  const std::vector<double> in_std = drift.meanAbsDifferenceInStd({4.0, 0.0, 1.0});
+  ASSERT_EQ(in_std.size(), 3u);
+  EXPECT_DOUBLE_EQ(in_std[0], 0.5);  // (1 + 3) / 2 / 4
+  EXPECT_DOUBLE_EQ(in_std[1], 2.0);  // (3 + 1) / 2, std 0: raw
+  EXPECT_DOUBLE_EQ(in_std[2], 4.5);  // (3 + 6) / 2
+  const std::vector<double> flips = drift.signFlipFraction();
+  EXPECT_DOUBLE_EQ(flips[0], 0.0);  // the inits are zero
+  EXPECT_DOUBLE_EQ(flips[1], 0.5);  // -2 against 1 flips, 1 against 2 does not
+  EXPECT_DOUBLE_EQ(flips[2], 0.5);  // 5 against -1 flips, 0 against 3 does not
+  EXPECT_THROW(drift.add({1.0f}, {1.0f}), std::invalid_argument);
+  EXPECT_THROW(drift.add({1.0f, 2.0f, 3.0f}, {1.0f, 2.0f}), std::invalid_argument);
+  EXPECT_THROW(drift.meanAbsDifferenceInStd({1.0}), std::invalid_argument);
+}
+
+// The stds are the training samples' only (population std), per dimension.
+TEST(CoresetMontage, TrainingStdsIgnoreTheValidationSplit) {
+  Dataset data;
+  for (float v : {1.0f, 3.0f, 100.0f}) {
+    Sample s;
+    s.obs.state = {v, 2.0f};
+    s.action = {-v};
+    data.samples.push_back(s);
+  }
+  data.train_indices = {0, 1};
+  data.validation_indices = {2};
+  const std::vector<double> states = trainingStateStds(data);
+  ASSERT_EQ(states.size(), 2u);
+  EXPECT_DOUBLE_EQ(states[0], 1.0);
+  EXPECT_DOUBLE_EQ(states[1], 0.0);
+  const std::vector<double> actions = trainingActionStds(data);
+  ASSERT_EQ(actions.size(), 1u);
+  EXPECT_DOUBLE_EQ(actions[0], 1.0);
+}
+
+// The summary's state and action drift: reach has one sample with an init (the other has none),
+// so its figures are that pair's |synthetic - init| over the training stds; the coreset's actions
+// are zero, so no action flips sign.
+TEST(CoresetMontage, SummaryHasTheStateAndActionDriftFromTheInits) {
+  const Fixture fx;
+  const CoresetMontageResult result = makeCoresetMontage(fx.spec());
+  const nlohmann::json summary = nlohmann::json::parse(result.summary_json);
+  EXPECT_EQ(summary["state_names"], fx.real.state_names);
+  EXPECT_EQ(summary["action_names"], fx.real.action_names);
+  const nlohmann::json& reach = summary["families"]["reach"];
+  const std::vector<double> state_stds = trainingStateStds(fx.real);
+  const std::vector<double> action_stds = trainingActionStds(fx.real);
+  const Sample& init = fx.real.samples[5];
+  const Sample& synthetic = fx.coreset.samples[0];
+  ASSERT_EQ(reach["state_drift_in_std"].size(), fx.real.state_names.size());
+  ASSERT_EQ(reach["action_drift_in_std"].size(), fx.real.action_names.size());
+  for (size_t d = 0; d < state_stds.size(); ++d) {
+    ASSERT_GT(state_stds[d], 0.0);
+    EXPECT_NEAR(reach["state_drift_in_std"][d].get<double>(),
+                std::abs(synthetic.obs.state[d] - init.obs.state[d]) / state_stds[d], 1e-6);
+  }
+  for (size_t d = 0; d < action_stds.size(); ++d) {
+    ASSERT_GT(action_stds[d], 0.0);
+    EXPECT_NEAR(reach["action_drift_in_std"][d].get<double>(),
+                std::abs(init.action[d]) / action_stds[d], 1e-6);
+    EXPECT_EQ(reach["action_sign_flip_fraction"][d].get<double>(), 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace ftncfm::distill

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ftncfm_core/dataset.h"
 #include "ftncfm_core/sample.h"
 
 namespace ftncfm {
@@ -100,6 +101,30 @@ double meanAbsoluteDifference(const Image& a, const Image& b);
 // channels, as a fraction of the full intensity range (255 = 1; 0 for an image under 3 x 3).
 double meanAbsoluteLaplacian(const Image& image);
 
+// How far synthesis moved a vector field (the state or the action) from the real samples it
+// started from, per dimension (lab log entry 16: the real-validation loss does not see it).
+class VectorDrift {
+ public:
+  // Throws std::invalid_argument when the two differ in size or differ from earlier pairs.
+  void add(const std::vector<float>& synthetic, const std::vector<float>& init);
+  size_t count() const { return count_; }
+  // The mean absolute difference per dimension in units of that dimension's standard deviation
+  // (`stds`, one per dimension; a dimension with std 0 gives the raw difference).
+  std::vector<double> meanAbsDifferenceInStd(const std::vector<double>& stds) const;
+  // Per dimension, the fraction of pairs whose signs are opposite (init * synthetic < 0; a zero on
+  // either side is no flip).
+  std::vector<double> signFlipFraction() const;
+
+ private:
+  std::vector<double> abs_difference_, flips_;
+  size_t count_ = 0;
+};
+
+// The population standard deviation of every state (or action) dimension over the data set's
+// training samples; empty for a data set without them.
+std::vector<double> trainingStateStds(const Dataset& data);
+std::vector<double> trainingActionStds(const Dataset& data);
+
 struct CoresetMontageSpec {
   std::string manifest_path, coreset_path, dataset_path, out_path;
   int per_family = 4;
@@ -112,7 +137,8 @@ struct CoresetMontageResult {
   std::vector<MontageFamily> families;
   // One line: the file, and per family samples, shown, median nearest distance and, over every
   // sample initialised from a real one, the mean absolute difference from that init and the mean
-  // absolute Laplacian of the synthetic images and of their inits.
+  // absolute Laplacian of the synthetic images and of their inits, and the states' and actions'
+  // VectorDrift from their inits (in units of the data set's training stds; the names at the top).
   std::string summary_json;
 };
 
