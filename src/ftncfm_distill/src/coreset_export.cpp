@@ -43,8 +43,8 @@ void setWeight(ManifestEntry& entry, const RealTaskSet& real, size_t task, int64
 const std::string& exportedInstruction(const DistilledTask& task, const RealTaskSet& real, size_t t,
                                        int64_t i) {
   const SyntheticTask& s = task.synthetic;
-  if (t >= real.row_instructions.size() || real.row_instructions[t].empty()) return s.instruction;
-  const std::vector<std::string>& texts = real.row_instructions[t];
+  if (t >= real.tasks.size() || real.tasks[t].row_instructions.empty()) return s.instruction;
+  const std::vector<std::string>& texts = real.tasks[t].row_instructions;
   const auto k = static_cast<size_t>(i);
   const int64_t row =
       s.init_rows.size() == static_cast<size_t>(s.size()) ? s.init_rows[k] : task.nearest_rows[k];

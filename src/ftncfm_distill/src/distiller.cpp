@@ -67,6 +67,39 @@ std::string tensorsHash(const std::vector<at::Tensor>& tensors) {
   return hex.str();
 }
 
+// The phrasings the features are computed with, which a checkpoint must agree on: per task a hash
+// of the real rows' instructions (which the synthetic rows started from them share).
+std::string phrasingsHash(const std::vector<RealTaskData>& tasks) {
+  uint64_t hash = 14695981039346656037ull;
+  for (const RealTaskData& task : tasks) {
+    for (const std::string& text : task.row_instructions) {
+      hash = fnv1a64(text.data(), text.size() + 1, hash);
+    }
+    hash = fnv1a64("|", 1, hash);
+  }
+  std::ostringstream hex;
+  hex << std::hex << std::setw(16) << std::setfill('0') << hash;
+  return hex.str();
+}
+
+// h of the given rows (CPU int64 indices into texts) of a set, each under its own phrasing where
+// the set has them (texts, one per row of the whole set), else under the task's instruction.
+at::Tensor rowFeatures(FeatureNetwork& network, const at::Tensor& images, const at::Tensor& states,
+                       const at::Tensor& actions, int64_t task,
+                       const std::vector<std::string>& texts, const at::Tensor& rows) {
+  if (texts.empty()) return network.features(images, states, actions, task);
+  const at::Tensor cpu_rows = rows.to(at::kCPU, at::kLong).contiguous();
+  const int64_t* row = cpu_rows.data_ptr<int64_t>();
+  std::vector<std::string> chosen;
+  chosen.reserve(static_cast<size_t>(cpu_rows.numel()));
+  for (int64_t i = 0; i < cpu_rows.numel(); ++i) chosen.push_back(texts.at(row[i]));
+  return network.featuresWithInstructions(images, states, actions, task, chosen);
+}
+
+at::Tensor rowRange(int64_t start, int64_t length) {
+  return at::arange(start, start + length, at::TensorOptions(at::kLong));
+}
+
 std::string archiveBytes(torch::serialize::OutputArchive& archive) {
   std::ostringstream stream;
   archive.save_to(stream);
@@ -122,6 +155,8 @@ struct Distiller::Impl {
   PlateauTracker plateau;
   std::vector<int64_t> budgets;
   std::vector<SyntheticTask> synthetic;
+  // Per task, each synthetic row's phrasing (syntheticRowInstructions; empty: the task's).
+  std::vector<std::vector<std::string>> synthetic_texts;
   // Descent: one row-wise AdamW per synthetic tensor, (images, states, actions) per task.
   std::vector<RowAdamW> synthetic_optimizers;
   std::vector<at::Tensor> probabilities;      // per task, renormalized, on device
@@ -181,7 +216,8 @@ struct Distiller::Impl {
         const at::Tensor states = task.states.narrow(0, start, length).to(device, at::kFloat);
         const at::Tensor actions = task.actions.narrow(0, start, length).to(device, at::kFloat);
         chunks.push_back(
-            normalizeFeatures(network.features(images, states, actions, task.task_index)));
+            normalizeFeatures(rowFeatures(network, images, states, actions, task.task_index,
+                                          task.row_instructions, rowRange(start, length))));
       }
       computed.push_back(at::cat(chunks, 0));
     }
@@ -236,8 +272,8 @@ struct Distiller::Impl {
       const at::Tensor images = task.images.index_select(0, device_rows).requires_grad_(true);
       const at::Tensor states = task.states.index_select(0, device_rows).requires_grad_(true);
       const at::Tensor actions = task.actions.index_select(0, device_rows).requires_grad_(true);
-      const at::Tensor synthetic_features =
-          normalizeFeatures(network.features(images, states, actions, task.task_index));
+      const at::Tensor synthetic_features = normalizeFeatures(
+          rowFeatures(network, images, states, actions, task.task_index, synthetic_texts[k], rows));
       const at::Tensor task_loss =
           cfLoss(real_cf, characteristicFunction(synthetic_features, t), params.loss);
       const at::Tensor loss = task_loss / tasks;
@@ -329,6 +365,7 @@ struct Distiller::Impl {
         {"data", fingerprint},
         {"network", network_hash},
         {"contents", contents_hash},
+        {"phrasings", phrasingsHash(real)},
         {"params", paramsJson(params)},
     };
     DistillCheckpoint checkpoint;
@@ -365,6 +402,18 @@ struct Distiller::Impl {
       throw std::runtime_error("distill checkpoint '" + path +
                                "' was written for other real data (the images, states or "
                                "actions of its samples differ)");
+    }
+    // Before lab log entry 16 the synthetic rows were encoded with the task's one phrasing; such a
+    // run cannot go on with their own.
+    if (!header.contains("phrasings")) {
+      throw std::runtime_error("distill checkpoint '" + path +
+                               "' was written before synthetic samples were encoded with their "
+                               "real init's phrasing; remove it to distill again");
+    }
+    if (header.at("phrasings").get<std::string>() != phrasingsHash(real)) {
+      throw std::runtime_error("distill checkpoint '" + path +
+                               "' was written for other real data (the samples' instructions "
+                               "differ)");
     }
     for (const char* blob : {"tensors", "psi_optimizer"}) {
       if (checkpoint.blobs.count(blob) == 0) {
@@ -425,9 +474,10 @@ struct Distiller::Impl {
       for (int64_t start = 0; start < live.size(); start += params.feature_chunk) {
         const int64_t length = std::min(params.feature_chunk, live.size() - start);
         chunks.push_back(normalizeFeatures(
-            network.features(task.synthetic.images.narrow(0, start, length),
-                             task.synthetic.states.narrow(0, start, length),
-                             task.synthetic.actions.narrow(0, start, length), live.task_index)));
+            rowFeatures(network, task.synthetic.images.narrow(0, start, length),
+                        task.synthetic.states.narrow(0, start, length),
+                        task.synthetic.actions.narrow(0, start, length), live.task_index,
+                        synthetic_texts[k], rowRange(start, length))));
       }
       const NearestReal nearest = nearestReal(at::cat(chunks, 0), real_features[k]);
       task.nearest_rows = nearest.rows;
@@ -476,6 +526,7 @@ Distiller::Distiller(FeatureNetwork& network, std::vector<RealTaskData> tasks, D
     s.synthetic.push_back(initializeSyntheticTask(
         task, s.budgets[k], s.params.init, s.params.init_noise_std,
         deriveSeed(s.params.seed, SeedStream::kInit, static_cast<uint64_t>(k)), s.params.device));
+    s.synthetic_texts.push_back(syntheticRowInstructions(s.synthetic.back(), task));
     // Population std in double, as the Python reference computes it.
     const auto spread = [&](const at::Tensor& values) {
       return values.to(at::kCPU, at::kDouble).std(0, /*unbiased=*/false).to(s.device, at::kFloat);

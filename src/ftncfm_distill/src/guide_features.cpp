@@ -26,7 +26,8 @@ struct GuideFeatures::Impl {
     auto* data = out.data_ptr<int64_t>();
     for (size_t i = 0; i < texts.size(); ++i) {
       const auto ids = model.vocabulary().encode(texts[i], static_cast<int>(length));
-      std::memcpy(data + static_cast<int64_t>(i) * length, ids.data(), ids.size() * sizeof(int64_t));
+      std::memcpy(data + static_cast<int64_t>(i) * length, ids.data(),
+                  ids.size() * sizeof(int64_t));
     }
     return out.to(device);
   }
@@ -36,10 +37,9 @@ struct GuideFeatures::Impl {
     const auto& config = model.config();
     if (images.dim() != 4 || images.size(1) != 3 || images.size(2) != config.image_height ||
         images.size(3) != config.image_width) {
-      throw std::invalid_argument("guide features: images must be [B, 3, " +
-                                  std::to_string(config.image_height) + ", " +
-                                  std::to_string(config.image_width) + "], got " +
-                                  c10::str(images.sizes()));
+      throw std::invalid_argument(
+          "guide features: images must be [B, 3, " + std::to_string(config.image_height) + ", " +
+          std::to_string(config.image_width) + "], got " + c10::str(images.sizes()));
     }
     const int64_t rows = images.size(0);
     if (states.dim() != 2 || states.size(0) != rows || states.size(1) != config.state_dim) {
@@ -111,7 +111,7 @@ at::Tensor GuideFeatures::features(const at::Tensor& images, const at::Tensor& s
 
 at::Tensor GuideFeatures::featuresWithInstructions(const at::Tensor& images,
                                                    const at::Tensor& states,
-                                                   const at::Tensor& actions,
+                                                   const at::Tensor& actions, int64_t /*task*/,
                                                    const std::vector<std::string>& instructions) {
   if (images.dim() < 1 || static_cast<int64_t>(instructions.size()) != images.size(0)) {
     throw std::invalid_argument("guide features: " + std::to_string(instructions.size()) +
@@ -126,9 +126,7 @@ std::vector<at::Tensor> GuideFeatures::parameters() const {
 }
 
 const models::PolicyModel& GuideFeatures::model() const { return impl_->model; }
-const std::vector<std::string>& GuideFeatures::instructions() const {
-  return impl_->instructions;
-}
+const std::vector<std::string>& GuideFeatures::instructions() const { return impl_->instructions; }
 int GuideFeatures::imageWidth() const { return impl_->model.config().image_width; }
 int GuideFeatures::imageHeight() const { return impl_->model.config().image_height; }
 

@@ -153,10 +153,10 @@ RealTaskSet buildRealTasks(const Dataset& data, const RealDataOptions& options,
     }
     task.probabilities = at::tensor(p, at::kDouble).to(at::kFloat);
     task.instruction = taskInstruction(instructions);
+    task.row_instructions = std::move(instructions);
     set.tasks.push_back(std::move(task));
     set.indices.push_back(indices);
     set.weights.push_back(std::move(weights));
-    set.row_instructions.push_back(std::move(instructions));
   }
   return set;
 }
@@ -172,12 +172,12 @@ void computeTaskFeatures(RealTaskSet& set, size_t k, GuideFeatures& network, int
   std::vector<at::Tensor> parts;
   for (int64_t start = 0; start < task.size(); start += chunk) {
     const int64_t length = std::min(chunk, task.size() - start);
-    const std::vector<std::string> texts(set.row_instructions[k].begin() + start,
-                                         set.row_instructions[k].begin() + start + length);
+    const std::vector<std::string> texts(task.row_instructions.begin() + start,
+                                         task.row_instructions.begin() + start + length);
     parts.push_back(network.featuresWithInstructions(
         task.images.narrow(0, start, length).to(device).to(at::kFloat).div(255.0),
         task.states.narrow(0, start, length).to(device),
-        task.actions.narrow(0, start, length).to(device), texts));
+        task.actions.narrow(0, start, length).to(device), task.task_index, texts));
   }
   task.features = at::cat(parts, 0);
 }

@@ -37,6 +37,10 @@ void validate(const RealTaskData& data) {
   if (!data.probabilities.isfinite().all().item<bool>()) fail("probabilities must be finite");
   if (data.probabilities.lt(0).any().item<bool>()) fail("probabilities must be >= 0");
   if (!(data.probabilities.sum().item<double>() > 0.0)) fail("probabilities sum to 0");
+  if (!data.row_instructions.empty() && static_cast<int64_t>(data.row_instructions.size()) != n) {
+    fail("row_instructions must be empty or one per sample (" +
+         std::to_string(data.row_instructions.size()) + " for " + std::to_string(n) + ")");
+  }
   if (data.features.defined() && (data.features.dim() != 2 || data.features.size(0) != n)) {
     fail("precomputed features must be [N, D]");
   }

@@ -24,6 +24,22 @@ at::Tensor imagesAsFloat(const at::Tensor& images) {
   return images.to(at::kFloat);
 }
 
+std::vector<std::string> syntheticRowInstructions(const SyntheticTask& synthetic,
+                                                  const RealTaskData& real) {
+  if (real.row_instructions.empty() || synthetic.init_rows.empty()) return {};
+  std::vector<std::string> texts;
+  texts.reserve(synthetic.init_rows.size());
+  for (int64_t row : synthetic.init_rows) {
+    if (row < 0 || static_cast<size_t>(row) >= real.row_instructions.size()) {
+      throw std::invalid_argument("synthetic sample of task " + synthetic.task +
+                                  " started from real row " + std::to_string(row) + " of " +
+                                  std::to_string(real.row_instructions.size()));
+    }
+    texts.push_back(real.row_instructions[static_cast<size_t>(row)]);
+  }
+  return texts;
+}
+
 SyntheticTask initializeSyntheticTask(const RealTaskData& real, int64_t budget, SyntheticInit init,
                                       double noise_std, uint64_t seed, const std::string& device) {
   if (budget <= 0) throw std::invalid_argument("a synthetic budget must be positive");

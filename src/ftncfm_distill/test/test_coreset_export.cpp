@@ -201,7 +201,7 @@ TEST_F(CoresetExportTest, EverySampleKeepsThePhrasingOfTheRealSampleItStandsFor)
       const int64_t row = task.synthetic.init_rows.empty()
                               ? task.nearest_rows[static_cast<size_t>(i)]
                               : task.synthetic.init_rows[static_cast<size_t>(i)];
-      expected.push_back(real.row_instructions[t][static_cast<size_t>(row)]);
+      expected.push_back(real.tasks[t].row_instructions[static_cast<size_t>(row)]);
     }
   }
   std::set<std::string> first_task(expected.begin(), expected.begin() + 4);

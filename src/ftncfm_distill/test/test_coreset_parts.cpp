@@ -84,7 +84,7 @@ TEST(RealData, TrainingSplitOnlyTasksByNameRowsInDataOrder) {
       EXPECT_EQ(validation.count(index), 0u) << "validation sample " << s.id.str();
       EXPECT_EQ(s.task, task.task);
       EXPECT_EQ(task.ids[static_cast<size_t>(row)], s.id.str());
-      EXPECT_EQ(set.row_instructions[t][static_cast<size_t>(row)], s.obs.instruction);
+      EXPECT_EQ(task.row_instructions[static_cast<size_t>(row)], s.obs.instruction);
       // pixel (x = 3, y = 5), channel 1; the state and action rows as recorded
       EXPECT_EQ(task.images[row][1][5][3].item<int>(), s.obs.image.pixel(3, 5)[1]);
       for (size_t d = 0; d < s.obs.state.size(); ++d) {

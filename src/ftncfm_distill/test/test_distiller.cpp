@@ -444,6 +444,101 @@ TEST(Distiller, ACheckpointOfAnotherNetworkOrOtherContentsIsRefused) {
   std::filesystem::remove_all(dir);
 }
 
+// ToyFeatures plus one column for the instruction (its length), so two phrasings of a task give
+// different h; records the instructions of every synthetic call with per-row texts.
+class PhrasedToyFeatures : public ToyFeatures {
+ public:
+  PhrasedToyFeatures() : ToyFeatures(48, 4, 3, 2) {}
+  int64_t featureDim() const override { return ToyFeatures::featureDim() + 1; }
+  at::Tensor features(const at::Tensor& images, const at::Tensor& states, const at::Tensor& actions,
+                      int64_t task) override {
+    return withText(images, states, actions, task,
+                    std::vector<std::string>(static_cast<size_t>(images.size(0)),
+                                             "do task " + std::to_string(task)));
+  }
+  at::Tensor featuresWithInstructions(const at::Tensor& images, const at::Tensor& states,
+                                      const at::Tensor& actions, int64_t task,
+                                      const std::vector<std::string>& instructions) override {
+    seen.push_back(instructions);
+    return withText(images, states, actions, task, instructions);
+  }
+  std::vector<std::vector<std::string>> seen;
+
+ private:
+  at::Tensor withText(const at::Tensor& images, const at::Tensor& states, const at::Tensor& actions,
+                      int64_t task, const std::vector<std::string>& texts) {
+    std::vector<float> lengths;
+    for (const std::string& text : texts) lengths.push_back(static_cast<float>(text.size()));
+    const at::Tensor column =
+        at::tensor(lengths, at::kFloat).reshape({-1, 1}).div(10.0).to(images.device());
+    return at::cat({ToyFeatures::features(images, states, actions, task), column}, 1);
+  }
+};
+
+// Lab log entry 16: a task is recorded in several phrasings and the real side is encoded with each
+// row's own, so a synthetic sample started from a row must be encoded with that row's phrasing
+// too; with the task's one phrasing it would start away from its init in feature space (and the
+// synthesis would spend its steps on the difference). Its nearest real sample is then its init
+// at distance 0, every iteration's minibatch is encoded with the inits' phrasings, and a
+// checkpoint of other phrasings (or from before them) is refused.
+TEST(Distiller, SyntheticSamplesAreEncodedWithTheirInitsPhrasing) {
+  const std::string dir = scratchDir("phrasings");
+  PhrasedToyFeatures network;
+  const auto phrasedTask = [](const std::string& second) {
+    RealTaskData task = randomTask(0, 20, 31);
+    for (int64_t i = 0; i < task.size(); ++i) {
+      task.row_instructions.push_back(i % 2 == 0 ? "put it there" : second);
+    }
+    return task;
+  };
+  const RealTaskData task = phrasedTask("place the thing over there now");
+  DistillParams params = smallParams();
+  params.ratio = 0.25;  // 5 samples, more than the synthetic batch of 3
+  Distiller distiller(network, {task}, params);
+  const SyntheticTask& synthetic = distiller.synthetic()[0];
+  ASSERT_EQ(synthetic.size(), 5);
+  const std::vector<std::string> texts = syntheticRowInstructions(synthetic, task);
+  ASSERT_EQ(texts.size(), 5u);
+  std::set<std::string> distinct(texts.begin(), texts.end());
+  ASSERT_EQ(distinct.size(), 2u) << "the test needs both phrasings among the synthetic samples";
+  for (size_t i = 0; i < texts.size(); ++i) {
+    EXPECT_EQ(texts[i], task.row_instructions[static_cast<size_t>(synthetic.init_rows[i])]);
+  }
+  const std::vector<DistilledTask> before = distiller.distilledTasks();
+  for (size_t i = 0; i < before[0].nearest_rows.size(); ++i) {
+    EXPECT_EQ(before[0].nearest_rows[i], synthetic.init_rows[i]) << "sample " << i;
+    EXPECT_NEAR(before[0].nearest_distances[i], 0.0, 1e-3) << "sample " << i;
+  }
+  network.seen.clear();
+  distiller.step();
+  // One call for the synthetic minibatch (the real side was encoded before), 3 rows, each with
+  // the phrasing of one of the synthetic samples.
+  ASSERT_EQ(network.seen.size(), 1u);
+  EXPECT_EQ(network.seen[0].size(), 3u);
+  for (const std::string& text : network.seen[0]) EXPECT_EQ(distinct.count(text), 1u) << text;
+
+  distiller.saveCheckpoint(dir + "/run.ckpt");
+  const auto loadError = [&](const RealTaskData& real) {
+    Distiller other(network, {real}, params);
+    try {
+      other.loadCheckpoint(dir + "/run.ckpt");
+    } catch (const std::runtime_error& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(loadError(task), "");
+  EXPECT_NE(loadError(phrasedTask("another phrasing")).find("instructions differ"),
+            std::string::npos);
+  DistillCheckpoint old = readDistillCheckpoint(dir + "/run.ckpt");
+  nlohmann::json header = nlohmann::json::parse(old.header);
+  header.erase("phrasings");
+  old.header = header.dump();
+  writeDistillCheckpoint(dir + "/run.ckpt", old);
+  EXPECT_NE(loadError(task).find("before synthetic samples were encoded"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Distiller, PrecomputedRealFeaturesAreUsedAsGiven) {
   ToyFeatures network(48, 4, 3, 2);
   std::vector<RealTaskData> computed = {randomTask(0, 40, 14)};

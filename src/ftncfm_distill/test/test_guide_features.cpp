@@ -74,14 +74,15 @@ TEST_F(GuideFeaturesTest, RealFeaturesEqualTheFeatureJob) {
   const at::Tensor images = task.images.to(at::kFloat).div(255.0);
   const std::vector<std::string> same(static_cast<size_t>(task.size()), task.instruction);
   EXPECT_TRUE(at::allclose(net.features(images, task.states, task.actions, 0),
-                           net.featuresWithInstructions(images, task.states, task.actions, same),
+                           net.featuresWithInstructions(images, task.states, task.actions, 0, same),
                            1e-6, 1e-6));
 }
 
 TEST_F(GuideFeaturesTest, GradientsReachTheSyntheticInputsNotTheNetwork) {
   GuideFeatures net = network();
   const RealTaskData& task = set_.tasks[1];
-  const at::Tensor images = task.images.narrow(0, 0, 4).to(at::kFloat).div(255.0).requires_grad_(true);
+  const at::Tensor images =
+      task.images.narrow(0, 0, 4).to(at::kFloat).div(255.0).requires_grad_(true);
   const at::Tensor states = task.states.narrow(0, 0, 4).clone().requires_grad_(true);
   const at::Tensor actions = task.actions.narrow(0, 0, 4).clone().requires_grad_(true);
   const at::Tensor h = net.features(images, states, actions, 1);
@@ -100,7 +101,7 @@ TEST_F(GuideFeaturesTest, GradientsReachTheSyntheticInputsNotTheNetwork) {
   EXPECT_THROW(net.features(images, states, actions, 2), std::invalid_argument);
   EXPECT_THROW(net.features(images.narrow(3, 0, 8), states, actions, 0), std::invalid_argument);
   EXPECT_THROW(net.features(images, states.narrow(1, 0, 1), actions, 0), std::invalid_argument);
-  EXPECT_THROW(net.featuresWithInstructions(images, states, actions, {"one"}),
+  EXPECT_THROW(net.featuresWithInstructions(images, states, actions, 1, {"one"}),
                std::invalid_argument);
 }
 

@@ -7,6 +7,7 @@
 #include <ATen/core/Tensor.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace ftncfm {
@@ -25,6 +26,14 @@ class FeatureNetwork {
   // differentiable in images, states and actions. Rows are independent samples.
   virtual at::Tensor features(const at::Tensor& images, const at::Tensor& states,
                               const at::Tensor& actions, int64_t task) = 0;
+
+  // The same with one instruction per row (B of them): the phrasing each row stands for, since a
+  // task is recorded in several. A network without language ignores them (this default).
+  virtual at::Tensor featuresWithInstructions(const at::Tensor& images, const at::Tensor& states,
+                                              const at::Tensor& actions, int64_t task,
+                                              const std::vector<std::string>& /*instructions*/) {
+    return features(images, states, actions, task);
+  }
 
   // Every parameter tensor: the distiller sets requires_grad(false) on them so no gradient is
   // accumulated into the network (empty for a network without parameters).

@@ -1,7 +1,7 @@
 // The default FeatureNetwork of stage 3: h = [e ; normalized A] from a frozen guide policy
-// (ftncfm::models::PolicyModel), e = Phi_obs(V, L, S) by the policy's own encoder (PolicyNet::embed)
-// and A standardized by the checkpoint's action normalizer, as the feature job computes h. Only
-// the .cpp includes <torch/torch.h>; this header needs ATen's Tensor type alone.
+// (ftncfm::models::PolicyModel), e = Phi_obs(V, L, S) by the policy's own encoder
+// (PolicyNet::embed) and A standardized by the checkpoint's action normalizer, as the feature job
+// computes h. Only the .cpp includes <torch/torch.h>; this header needs ATen's Tensor type alone.
 #pragma once
 
 #include <ATen/core/Tensor.h>
@@ -35,11 +35,12 @@ class GuideFeatures : public FeatureNetwork {
   // [B, A] in raw units. Throws std::invalid_argument on a bad shape or an unknown task.
   at::Tensor features(const at::Tensor& images, const at::Tensor& states, const at::Tensor& actions,
                       int64_t task) override;
-  // The same with one instruction per row (real samples keep their own phrasing, so their h is
-  // the feature job's h).
+  // The same with one instruction per row, encoded in place of the task's (real samples keep their
+  // own phrasing, so their h is the feature job's h; a synthetic sample its init's). Throws
+  // std::invalid_argument unless there is one per row.
   at::Tensor featuresWithInstructions(const at::Tensor& images, const at::Tensor& states,
-                                      const at::Tensor& actions,
-                                      const std::vector<std::string>& instructions);
+                                      const at::Tensor& actions, int64_t task,
+                                      const std::vector<std::string>& instructions) override;
   std::vector<at::Tensor> parameters() const override;
 
   const models::PolicyModel& model() const;

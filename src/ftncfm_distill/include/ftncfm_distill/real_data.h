@@ -37,10 +37,10 @@ struct RealDataOptions {
 // The real side of every task, tasks in order of name (task_index = position), rows in data set
 // order, plus what the export and the manifest need per row.
 struct RealTaskSet {
-  std::vector<RealTaskData> tasks;           // images uint8 [N, 3, H, W]; features left undefined
+  // images uint8 [N, 3, H, W], row_instructions filled; features left undefined.
+  std::vector<RealTaskData> tasks;
   std::vector<std::vector<size_t>> indices;  // per task: index into data.samples
   std::vector<std::vector<double>> weights;  // per task: w per row (empty: uniform)
-  std::vector<std::vector<std::string>> row_instructions;  // per task: each row's own instruction
 
   // Training samples per task, for taskBudgets.
   std::vector<int64_t> counts() const;

@@ -15,7 +15,7 @@ namespace distill {
 struct RealTaskData {
   int64_t task_index = 0;   // passed to FeatureNetwork::features and carried by synthetic samples
   std::string task;         // task class name (instruction template)
-  std::string instruction;  // the instruction the task's synthetic samples carry
+  std::string instruction;  // the task's most frequent phrasing (taskInstruction)
 
   // N training samples. images [N, 3, H, W], float in [0, 1] or uint8 (0..255, converted per
   // chunk, which keeps a large set's memory at a quarter); states [N, S] and actions [N, A] float.
@@ -27,6 +27,10 @@ struct RealTaskData {
   at::Tensor probabilities;
   // Stable sample ids ("bag/episode/step"), N of them.
   std::vector<std::string> ids;
+  // Each row's own instruction, N of them (the recordings phrase a task 3-4 ways), or empty when
+  // every row is `instruction`. A synthetic sample started from row i is encoded with row i's
+  // phrasing, so its features start at that row's (lab log entries 14 and 16).
+  std::vector<std::string> row_instructions;
   // Optional precomputed features h [N, D] of the same frozen network (e.g. stage 1's feature
   // chunks); when undefined the distiller computes them once.
   at::Tensor features;

@@ -18,8 +18,9 @@ namespace distill {
 struct SyntheticTask {
   int64_t task_index = 0;  // the task every sample belongs to
   std::string task;
-  // The task's most frequent phrasing: what the synthetic rows' features are computed with. The
-  // exported samples carry their init's (or nearest real sample's) own phrasing instead.
+  // The task's most frequent phrasing. A sample started from a real row is encoded and exported
+  // with that row's own phrasing instead (syntheticRowInstructions); a Gaussian one is encoded
+  // with this and exported with its nearest real sample's.
   std::string instruction;
   at::Tensor images;   // [M, 3, H, W] float in [0, 1] (clamped after every step)
   at::Tensor states;   // [M, S]
@@ -39,6 +40,12 @@ struct SyntheticTask {
 SyntheticTask initializeSyntheticTask(const RealTaskData& real, int64_t budget, SyntheticInit init,
                                       double noise_std, uint64_t seed,
                                       const std::string& device = "cpu");
+
+// The instruction each synthetic sample's features are computed with: its init row's own
+// phrasing (kRealByP, where the real side has row_instructions), else empty (every sample takes
+// the task's instruction). Throws std::invalid_argument on an init row outside the real rows.
+std::vector<std::string> syntheticRowInstructions(const SyntheticTask& synthetic,
+                                                  const RealTaskData& real);
 
 // Real images as float in [0, 1] (uint8 divided by 255, float as is).
 at::Tensor imagesAsFloat(const at::Tensor& images);
