@@ -62,17 +62,20 @@ std::string toString(ProbabilityMapping mapping) {
   return "clip";
 }
 
-std::vector<double> samplingProbabilities(const std::vector<double>& weights,
-                                          const ProbabilityMappingParams& params) {
+void validate(const ProbabilityMappingParams& params) {
   if (!(params.gamma >= 0.0 && params.gamma <= 1.0)) {
     throw std::invalid_argument("uniform floor gamma must lie in [0, 1], got " +
                                 std::to_string(params.gamma));
   }
-  if (params.mapping == ProbabilityMapping::kSoftmax &&
-      !(params.temperature > 0.0 && std::isfinite(params.temperature))) {
-    throw std::invalid_argument("softmax temperature must be positive, got " +
+  if (!(params.temperature > 0.0 && std::isfinite(params.temperature))) {
+    throw std::invalid_argument("temperature must be positive, got " +
                                 std::to_string(params.temperature));
   }
+}
+
+std::vector<double> samplingProbabilities(const std::vector<double>& weights,
+                                          const ProbabilityMappingParams& params) {
+  validate(params);
   const size_t n = weights.size();
   if (n == 0) return {};
   for (double w : weights) {

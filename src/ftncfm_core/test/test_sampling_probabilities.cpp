@@ -87,6 +87,27 @@ TEST(SamplingProbabilities, SoftmaxIsInUnitsOfTheWeightsStd) {
                std::invalid_argument);
 }
 
+// One check of the options for every caller (the distill job refuses them before it loads
+// anything): the temperature must be valid whatever the mapping.
+TEST(SamplingProbabilities, ValidateNamesTheBadField) {
+  EXPECT_NO_THROW(validate(mapping(ProbabilityMapping::kShiftMin, 0.05)));
+  const auto message = [](const ProbabilityMappingParams& params) {
+    try {
+      validate(params);
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(mapping(ProbabilityMapping::kClip, 1.5)).find("gamma"), std::string::npos);
+  EXPECT_NE(message(mapping(ProbabilityMapping::kClip, 0.05, 0.0)).find("temperature"),
+            std::string::npos);
+  EXPECT_NE(message(mapping(ProbabilityMapping::kClip, 0.05, INFINITY)).find("temperature"),
+            std::string::npos);
+  EXPECT_THROW(samplingProbabilities({1.0}, mapping(ProbabilityMapping::kClip, 0.05, -1.0)),
+               std::invalid_argument);
+}
+
 TEST(SamplingProbabilities, MappingNamesRoundTrip) {
   for (auto kind :
        {ProbabilityMapping::kClip, ProbabilityMapping::kShiftMin, ProbabilityMapping::kSoftmax}) {

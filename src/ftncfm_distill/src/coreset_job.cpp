@@ -87,14 +87,7 @@ void validate(const CoresetJobSpec& spec, bool weights_file_pending) {
                                 std::to_string(spec.params.ratio));
   }
   if (spec.threads <= 0) throw std::invalid_argument("threads must be positive");
-  if (!(spec.probabilities.gamma >= 0.0 && spec.probabilities.gamma <= 1.0)) {
-    throw std::invalid_argument("gamma must lie in [0, 1], got " +
-                                std::to_string(spec.probabilities.gamma));
-  }
-  if (!(spec.probabilities.temperature > 0.0 && std::isfinite(spec.probabilities.temperature))) {
-    throw std::invalid_argument("temperature must be positive, got " +
-                                std::to_string(spec.probabilities.temperature));
-  }
+  ftncfm::validate(spec.probabilities);  // before anything is loaded
   if (spec.weight_field != "base_score" && spec.weight_field != "refined_weight") {
     throw std::invalid_argument("unknown weight field '" + spec.weight_field +
                                 "' (expected base_score or refined_weight)");

@@ -29,10 +29,14 @@ struct ProbabilityMappingParams {
   double temperature = 1.0;
 };
 
+// Throws std::invalid_argument naming the field: gamma outside [0, 1], or a temperature that is not
+// positive and finite (whatever the mapping, so a bad option fails before any work).
+void validate(const ProbabilityMappingParams& params);
+
 // The mapping of one group of N weights (applied per task): scores s_i by the mapping, then
 //   p_i = s_i / sum_j s_j;  p_i <- (1 - gamma) p_i + gamma / N
-// Sums to 1; every p_i >= gamma / N. Throws std::invalid_argument on gamma outside [0, 1], a
-// temperature <= 0 (softmax) or a non-finite weight; empty in, empty out.
+// Sums to 1; every p_i >= gamma / N. Throws std::invalid_argument on params that fail validate or
+// a non-finite weight; empty in, empty out.
 std::vector<double> samplingProbabilities(const std::vector<double>& weights,
                                           const ProbabilityMappingParams& params);
 // The default mapping (clip) with floor gamma.
