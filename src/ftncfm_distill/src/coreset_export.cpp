@@ -168,6 +168,9 @@ std::string manifestJson(const CoresetManifest& m) {
                     {"ratio", m.ratio},
                     {"seed", m.seed},
                     {"parameters", params},
+                    // How the synthetic samples' features were encoded (lab log entry 16): each
+                    // with its real init's phrasing. Manifests without it predate that.
+                    {"synthetic_phrasing", "init_real_sample"},
                     {"dataset", {{"path", m.dataset_path}, {"id", m.dataset_id}}},
                     {"guide_model", {{"path", m.model_path}, {"id", m.model_id}}},
                     {"weights",

@@ -166,6 +166,7 @@ TEST_F(CoresetExportTest, SyntheticSetRoundTripsThroughIngest) {
   EXPECT_EQ(doc.at("method"), "ftncfm");
   EXPECT_EQ(doc.at("ratio"), 0.2);
   EXPECT_EQ(doc.at("seed"), 42);
+  EXPECT_EQ(doc.at("synthetic_phrasing"), "init_real_sample");
   EXPECT_EQ(doc.at("dataset").at("id"), datasetId(data_));
   EXPECT_EQ(doc.at("bag"), "coreset.bag");
   EXPECT_EQ(doc.at("sample_count"), 5);
