@@ -20,7 +20,11 @@ constexpr char kUsage[] =
 
 Draws one block per task family (reach, push, pick/place) of up to --per-family coreset samples,
 a seeded choice; per sample three tiles: the synthetic image, its nearest real sample and the
-real sample it was initialised from, labelled with the ids and the nearest distance.
+real sample it was initialised from, labelled with the ids and the nearest distance. Prints one
+JSON line: per family the samples, the median nearest distance and, over every sample with a
+real init, how far synthesis moved it (mean absolute pixel change, high-frequency content of the
+synthetic images and of their inits, state and action change per dimension in the data set's
+training standard deviations, and how often an action component changed sign).
 
 options:
   --manifest FILE   the coreset's manifest.json (ftncfm_distill)
