@@ -54,6 +54,12 @@ std::string dataFingerprint(const std::vector<RealTaskData>& tasks) {
   return json.dump();
 }
 
+std::string hex16(uint64_t value) {
+  std::ostringstream hex;
+  hex << std::hex << std::setw(16) << std::setfill('0') << value;
+  return hex.str();
+}
+
 // What else a checkpoint must agree on, as 16 hex digits each: the frozen network's parameters
 // (another guide) and the real samples' images, states and actions (the same ids ingested anew).
 std::string tensorsHash(const std::vector<at::Tensor>& tensors) {
@@ -62,9 +68,7 @@ std::string tensorsHash(const std::vector<at::Tensor>& tensors) {
     const at::Tensor bytes = tensor.detach().to(at::kCPU).contiguous();
     hash = fnv1a64(bytes.data_ptr(), bytes.nbytes(), hash);
   }
-  std::ostringstream hex;
-  hex << std::hex << std::setw(16) << std::setfill('0') << hash;
-  return hex.str();
+  return hex16(hash);
 }
 
 // The phrasings the features are computed with, which a checkpoint must agree on: per task a hash
@@ -77,9 +81,7 @@ std::string phrasingsHash(const std::vector<RealTaskData>& tasks) {
     }
     hash = fnv1a64("|", 1, hash);
   }
-  std::ostringstream hex;
-  hex << std::hex << std::setw(16) << std::setfill('0') << hash;
-  return hex.str();
+  return hex16(hash);
 }
 
 // h of the given rows (CPU int64 indices into texts) of a set, each under its own phrasing where
