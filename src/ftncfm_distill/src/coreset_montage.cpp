@@ -89,17 +89,23 @@ void label(cv::Mat& canvas, const cv::Rect& area, const std::string& text, int b
               cv::LINE_AA);
 }
 
-const Image& imageOf(const Dataset& data, const std::unordered_map<std::string, size_t>& index,
-                     const std::string& id, const std::string& what, const std::string& path) {
+// The sample with an image that the montage draws; throws std::runtime_error naming the file.
+const Sample& sampleOf(const Dataset& data, const std::unordered_map<std::string, size_t>& index,
+                       const std::string& id, const std::string& what, const std::string& path) {
   const auto it = index.find(id);
   if (it == index.end()) {
     throw std::runtime_error("data set cache " + path + " has no sample " + id + " (" + what + ")");
   }
-  const Image& image = data.samples[it->second].obs.image;
-  if (image.empty()) {
+  const Sample& sample = data.samples[it->second];
+  if (sample.obs.image.empty()) {
     throw std::runtime_error("sample " + id + " in " + path + " has no image (" + what + ")");
   }
-  return image;
+  return sample;
+}
+
+const Image& imageOf(const Dataset& data, const std::unordered_map<std::string, size_t>& index,
+                     const std::string& id, const std::string& what, const std::string& path) {
+  return sampleOf(data, index, id, what, path).obs.image;
 }
 
 std::unordered_map<std::string, size_t> idIndex(const Dataset& data) {
@@ -452,15 +458,15 @@ CoresetMontageResult makeCoresetMontage(const CoresetMontageSpec& spec) {
   std::map<std::string, Drift> drift;
   for (const MontageSample& s : manifest.samples) {
     if (s.init_id.empty()) continue;
-    const Image& synthetic =
-        imageOf(coreset, coreset_index, s.id, "the synthetic sample", spec.coreset_path);
-    const Image& init =
-        imageOf(data, data_index, s.init_id, "init_real_id of " + s.id, spec.dataset_path);
+    const Sample& synthetic_sample =
+        sampleOf(coreset, coreset_index, s.id, "the synthetic sample", spec.coreset_path);
+    const Sample& init_sample =
+        sampleOf(data, data_index, s.init_id, "init_real_id of " + s.id, spec.dataset_path);
     Drift& d = drift[taskFamily(s.task)];
-    const Sample& synthetic_sample = coreset.samples[coreset_index.at(s.id)];
-    const Sample& init_sample = data.samples[data_index.at(s.init_id)];
     d.state.add(synthetic_sample.obs.state, init_sample.obs.state);
     d.action.add(synthetic_sample.action, init_sample.action);
+    const Image& synthetic = synthetic_sample.obs.image;
+    const Image& init = init_sample.obs.image;
     if (synthetic.width != init.width || synthetic.height != init.height) continue;
     d.from_init += meanAbsoluteDifference(synthetic, init);
     d.laplacian_synthetic += meanAbsoluteLaplacian(synthetic);
