@@ -5,8 +5,10 @@ per-episode JSONL) with the tables' tests of one row against others, into one JS
 docs/results/lab/ (docs/lab-log.md cites it).
 Usage: lab_rows_report.py --dir DIR --reference ROW --against ROW[,ROW...] --json OUT
          --what TEXT [--commit SHA] [--against-json LAB.json ...]
---against-json: rows of an earlier lab JSON (its per-seed task rates; its episodes are not kept,
-so those tests are the paired t only, McNemar null), for rows whose data/ is gone.
+--against-json: rows of an earlier lab JSON, for rows whose data/ is gone: their per-seed task
+rates, and their episodes where the JSON kept them (per seed "outcomes", kept since session 17),
+so McNemar is computed for them too; a JSON without them gives the paired t and the sign test only
+(McNemar null).
 """
 import argparse
 import json
@@ -15,7 +17,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tables_report import comparisons, summarize_row  # noqa: E402
+from tables_report import comparisons, episodes_from_outcomes, summarize_row  # noqa: E402
 
 KEPT = ("method", "ratio", "samples", "seed_range", "episodes_per_task", "distill_status",
         "distill_iterations", "mean", "std", "seeds", "families", "tasks", "train_seconds")
@@ -46,6 +48,8 @@ def main():
                 if name not in rows:
                     rows[name] = row
                     kept_from[name] = path
+                    eps[name] = {seed: episodes_from_outcomes(v["outcomes"])
+                                 for seed, v in row["per_seed"].items() if "outcomes" in v}
     others = tuple(args.against.split(","))
     tests = comparisons(rows, eps, args.reference, others)
     commit = args.commit or subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True,
@@ -54,7 +58,8 @@ def main():
         "what": args.what, "command": " ".join(sys.argv), "commit": commit,
         "rows": {n: {k: r[k] for k in KEPT if k in r} | {
             "per_seed": {s: {k: v[k] for k in ("success", "tasks", "train_steps", "stop_reason",
-                                                "episodes")} for s, v in r["per_seed"].items()}}
+                                                "episodes", "outcomes") if k in v}
+                         for s, v in r["per_seed"].items()}}
                  for n, r in rows.items()},
         "tests": tests,
         "rows_from_earlier_json": kept_from,

@@ -79,6 +79,17 @@ def outcomes(eps):
     return doc
 
 
+def episodes_from_outcomes(doc):
+    """The inverse of outcomes(): {(task, evaluation seed): success} from the committed form."""
+    result = {}
+    for task, bits in doc["by_task"].items():
+        seeds = doc.get("eval_seeds", {}).get(task) or range(doc["first_eval_seed"],
+                                                             doc["first_eval_seed"] + len(bits))
+        for seed, bit in zip(seeds, bits):
+            result[(task, seed)] = bit == "1"
+    return result
+
+
 def spread(values):
     values = list(values)
     return {"mean": statistics.fmean(values), "std": statistics.pstdev(values)} if values else None

@@ -116,6 +116,8 @@ if(CATKIN_ENABLE_TESTING)
   ftncfm_script_check(tables table_stats test_table_stats.py)
   ftncfm_script_check(tables tables_report test_tables_report.py)
   ftncfm_script_check(tables tables_rows test_tables_rows.py)
+  # A lab row whose data/ is gone is tested from its kept episodes (scripts/lab_rows_report.py).
+  ftncfm_script_check(tables lab_rows_report test_lab_rows_report.py)
   # The lab's screen table (scripts/screen_report.py, lab log entry 15).
   ftncfm_script_check(tables screen_report test_screen_report.py)
   # Importance weights 1 / (n p) of a coreset for ftncfm_train --sample-weights (lab log entry 7).
