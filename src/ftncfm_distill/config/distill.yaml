@@ -46,6 +46,9 @@ init_noise_std: 0.2      # gaussian only: image noise std around 0.5
 synthetic_lr: 0.001      # AdamW descent on the synthetic tensors (0.01 painted noise: docs/lab-log.md, 2)
 standardized_lr: true    # states/actions step lr x their per-dimension std over the task's real samples (false: raw units)
 synthetic_schedule: cosine  # constant | cosine | step
+synthesize_images: true  # false: every synthetic image stays its init's (the descent changes the rest)
+synthesize_states: true  # false: states stay their init's
+synthesize_actions: true # false: actions stay their init's (kRealByP: the expert's recorded labels)
 checkpoint_every: 100    # iterations between NCFM checkpoints (also at the end and on cancel)
 
 # --- node only -----------------------------------------------------------------------------------

@@ -27,6 +27,12 @@ const std::map<std::string, Setter>& setters() {
          s.params.seed = static_cast<uint64_t>(seed);
        }},
       {"standardized_lr", [](auto& s, const auto& v) { s.params.standardized_lr = boolean(v); }},
+      {"synthesize_images",
+       [](auto& s, const auto& v) { s.params.synthesize.images = boolean(v); }},
+      {"synthesize_states",
+       [](auto& s, const auto& v) { s.params.synthesize.states = boolean(v); }},
+      {"synthesize_actions",
+       [](auto& s, const auto& v) { s.params.synthesize.actions = boolean(v); }},
       {"independent_tasks",
        [](auto& s, const auto& v) { s.params.independent_tasks = boolean(v); }},
       {"gamma", [](auto& s, const auto& v) { s.probabilities.gamma = number(v); }},

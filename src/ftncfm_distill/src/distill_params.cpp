@@ -79,6 +79,10 @@ nlohmann::json toJson(const DistillParams& p) {
         {"frequency_scale", p.psi.frequency_scale}}},
       {"synthetic_lr", p.synthetic_lr},
       {"standardized_lr", p.standardized_lr},
+      {"synthesize",
+       {{"images", p.synthesize.images},
+        {"states", p.synthesize.states},
+        {"actions", p.synthesize.actions}}},
       {"synthetic_beta1", p.synthetic_beta1},
       {"synthetic_beta2", p.synthetic_beta2},
       {"synthetic_weight_decay", p.synthetic_weight_decay},
@@ -118,6 +122,8 @@ void validate(const DistillParams& p) {
   require(p.plateau_patience > 0, "plateau_patience must be positive");
   require(p.plateau_min_improvement >= 0.0, "plateau_min_improvement must be >= 0");
   require(p.synthetic_batch > 0, "synthetic_batch must be positive");
+  require(p.synthesize.images || p.synthesize.states || p.synthesize.actions,
+          "synthesize: at least one of images, states and actions must be synthesized");
   require(p.real_batch > 0, "real_batch must be positive");
   require(p.init_noise_std >= 0.0, "init_noise_std must be >= 0");
   require(p.loss.alpha >= 0.0 && p.loss.beta >= 0.0 && p.loss.alpha + p.loss.beta > 0.0,
@@ -180,6 +186,10 @@ DistillParams paramsFromJson(const std::string& text) {
     p.psi.frequency_scale = psi.at("frequency_scale").get<double>();
     p.synthetic_lr = j.at("synthetic_lr").get<double>();
     p.standardized_lr = j.at("standardized_lr").get<bool>();
+    const nlohmann::json& synthesize = j.at("synthesize");
+    p.synthesize.images = synthesize.at("images").get<bool>();
+    p.synthesize.states = synthesize.at("states").get<bool>();
+    p.synthesize.actions = synthesize.at("actions").get<bool>();
     p.synthetic_beta1 = j.at("synthetic_beta1").get<double>();
     p.synthetic_beta2 = j.at("synthetic_beta2").get<double>();
     p.synthetic_weight_decay = j.at("synthetic_weight_decay").get<double>();

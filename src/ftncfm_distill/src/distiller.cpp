@@ -308,8 +308,11 @@ struct Distiller::Impl {
     for (size_t k = 0; k < synthetic.size(); ++k) {
       const MinibatchGradients& batch = batches[k];
       const at::Tensor* grads[3] = {&batch.images, &batch.states, &batch.actions};
+      const bool synthesized[3] = {params.synthesize.images, params.synthesize.states,
+                                   params.synthesize.actions};
       for (size_t part = 0; part < 3; ++part) {
         if (!grads[part]->defined()) continue;  // an input the network ignores
+        if (!synthesized[part]) continue;       // kept at its init (DistillParams::synthesize)
         RowAdamWOptions part_options = options;
         if (part == 0) {  // pixels stay in [0, 1]
           part_options.clamp_min = 0.0;

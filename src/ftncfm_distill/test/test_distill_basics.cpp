@@ -193,6 +193,7 @@ TEST(DistillParams, DefaultsAreValidAndBadValuesAreRejected) {
   rejects([](DistillParams& p) { p.loss.phase_clamp = 0.0; });
   rejects([](DistillParams& p) { p.psi_momentum = 1.0; });
   rejects([](DistillParams& p) { p.synthetic_lr = -1.0; });
+  rejects([](DistillParams& p) { p.synthesize = {false, false, false}; });
 }
 
 TEST(DistillParams, NamesRoundTripAndTrajectoryIgnoresCheckpointSettings) {

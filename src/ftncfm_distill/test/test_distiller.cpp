@@ -619,6 +619,36 @@ TEST(Distiller, StandardizedLrMovesEachDimensionInItsOwnUnits) {
   EXPECT_GT(actions_raw[1].item<double>(), 10 * bound);
 }
 
+// synthesize: a part left out keeps its init row's values bit for bit (the expert's labels when
+// actions is off) while the others still move; nothing synthesized at all is refused.
+TEST(Distiller, APartLeftOutOfTheSynthesisKeepsItsInitValues) {
+  ToyFeatures network(48, 4, 3, 2);
+  const RealTaskData task = randomTask(0, 60, 2);
+  DistillParams params = smallParams();
+  params.synthesize.states = false;
+  params.synthesize.actions = false;
+  Distiller distiller(network, {task}, params);
+  const at::Tensor images0 = distiller.synthetic()[0].images.detach().clone();
+  distiller.run();
+  const SyntheticTask& synthetic = distiller.synthetic()[0];
+  const at::Tensor rows = at::tensor(synthetic.init_rows, at::kLong);
+  EXPECT_TRUE(at::equal(synthetic.states, task.states.index_select(0, rows)));
+  EXPECT_TRUE(at::equal(synthetic.actions, task.actions.index_select(0, rows)));
+  EXPECT_FALSE(at::equal(synthetic.images, images0));  // the images were still synthesized
+
+  params = smallParams();
+  params.synthesize.images = false;
+  Distiller images_kept(network, {task}, params);
+  images_kept.run();
+  const SyntheticTask& kept = images_kept.synthetic()[0];
+  const at::Tensor kept_rows = at::tensor(kept.init_rows, at::kLong);
+  EXPECT_TRUE(at::equal(kept.images, task.images.index_select(0, kept_rows)));
+  EXPECT_FALSE(at::equal(kept.actions, task.actions.index_select(0, kept_rows)));
+
+  params.synthesize = {false, false, false};
+  EXPECT_THROW(Distiller(network, {task}, params), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace distill
 }  // namespace ftncfm

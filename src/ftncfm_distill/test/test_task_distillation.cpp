@@ -69,6 +69,7 @@ TEST(TaskParams, JsonRoundTripsEveryParameter) {
   p.psi_schedule.gamma = 0.25;
   p.checkpoint_path = "/tmp/x.ckpt";
   p.device = "cuda:1";
+  p.synthesize.actions = false;  // a worker must keep the labels as the coordinator was asked
   const std::string text = paramsJson(p);
   EXPECT_EQ(paramsJson(paramsFromJson(text)), text);
   EXPECT_THROW(paramsFromJson("{}"), std::invalid_argument);

@@ -59,6 +59,16 @@ struct PsiParams {
   double frequency_scale = 1.0;  // t = scale * psi(noise); Tanh bounds each component to [-1, 1]
 };
 
+// Which parts of a synthetic sample the descent changes. A part left out keeps its init's values
+// (kRealByP: its real row's, e.g. the expert's action labels when actions is false; kGaussian:
+// its draw), so the synthesis can be confined to what the policy sees and leave what it learns
+// to output as recorded (docs/distill.md, "What the synthesis changes").
+struct SynthesizedParts {
+  bool images = true;
+  bool states = true;
+  bool actions = true;
+};
+
 struct DistillParams {
   // Budget: |D_synth| / |D_real| in samples, split over tasks in proportion (taskBudgets()).
   double ratio = 0.05;
@@ -100,6 +110,7 @@ struct DistillParams {
   // finger opening of a few millimetres, which let low-spread dimensions drift several standard
   // deviations outside the data: docs/distill.md, "Choosing the defaults").
   bool standardized_lr = true;
+  SynthesizedParts synthesize;
   double synthetic_beta1 = 0.9;
   double synthetic_beta2 = 0.999;
   double synthetic_weight_decay = 0.0;

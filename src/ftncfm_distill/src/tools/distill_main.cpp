@@ -55,6 +55,8 @@ options:
                          --independent-tasks true)
   --independent-tasks B  true: each task distilled on its own psi and seed, as distill workers
                          do (default false: one psi for all tasks)
+  --synthesize-actions B false: every synthetic sample keeps its init's actions (the recorded
+                         labels; default true); --synthesize-images / --synthesize-states alike
   --device DEV           cpu (default), cuda, cuda:1
   --threads N            torch threads (default 1)
   and every other option of config/distill.yaml as --name-with-dashes VALUE
