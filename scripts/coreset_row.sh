@@ -53,6 +53,12 @@ recipe_args
 train_args=(--data "$out/coreset.ftds" --validation-data "$DATASET" --threads "$THREADS"
   "${RECIPE_ARGS[@]}" ${EXTRA_TRAIN_ARGS:-} --checkpoint-every 200 --log-every 100 --seed "$seed"
   --out "$dir/policy.ckpt" --state "$dir/state.ckpt" --result "$dir/result.json")
+if [ -f "$dir/evaluation.json" ] && [ ! -f "$dir/result.json" ]; then
+  # Restored from kept units (scripts/tables_rows.py restore): its policy is not kept, and a new
+  # training would be scored by the old episodes the evaluator resumes from.
+  log "seed $seed was restored from kept units: read, not rerun (remove $dir to run it again)"
+  exit 0
+fi
 if [ -f "$dir/result.json" ] && [ -f "$dir/policy.ckpt" ]; then
   log "3/4 training seed $seed: kept"
 else
