@@ -11,8 +11,8 @@
 #   EXTRA_TRAIN_ARGS (more ftncfm_train flags), THREADS (1). The recipe is the baseline's
 #   (scripts/train_recipe.sh; LR BATCH MAX_STEPS EVAL_EVERY PATIENCE LR_DECAYS
 #   LR_DECAY_FACTOR LR_DECAY_LATEST_STEP override it), KEEP_UNITS_INTO (a folder in git, e.g.
-#   docs/results/lab/units: every finished unit of OUT_DIR's parent is saved there with
-#   scripts/tables_rows.py, so a study of many hours survives a new machine; unset: not kept).
+#   docs/results/lab/units: OUT_DIR's finished units are saved there with scripts/tables_rows.py,
+#   so a study of many hours survives a new machine; unset: not kept).
 #   Writes OUT_DIR/{coreset/, coreset.ftds, seed<S>/{policy.ckpt, result.json, episodes.jsonl,
 #   evaluation.json}, row.json}.
 # Several seeds of one row may run at once (scripts/tables.sh does): the coreset is made once
@@ -104,6 +104,6 @@ print(json.dumps({"row": row_path, "seed": seed, "train_steps": result.get("step
 PY
 if [ -n "${KEEP_UNITS_INTO:-}" ]; then
   /usr/bin/python3 "$root/scripts/tables_rows.py" save --tables-dir "$(dirname "$out")" \
-    --into "$KEEP_UNITS_INTO"
+    --row "$(basename "$out")" --into "$KEEP_UNITS_INTO"
 fi
 log "done: $out/row.json"

@@ -2,8 +2,8 @@
 """The tables' finished (row, seed) units kept in git, so a study of many hours resumes on a fresh
 checkout: `data/` is not in git and a new machine starts without it.
 
-  tables_rows.py save --tables-dir DIR --into docs/results/tables_rows
-      every evaluated seed of every row in DIR -> INTO/<row>/seed<S>.json: the row's settings
+  tables_rows.py save --tables-dir DIR --into docs/results/tables_rows [--row ROW]
+      every evaluated seed of every row in DIR (or of ROW only) -> INTO/<row>/seed<S>.json: the row's settings
       (row.json without its seeds), the seed's training summary, its evaluation report and every
       episode (per task: success as a 0/1 string and steps, over the evaluation seeds in order)
   tables_rows.py restore --from docs/results/tables_rows --tables-dir DIR
@@ -87,9 +87,11 @@ def manifest_sha256(row_dir):
         return hashlib.sha256(f.read()).hexdigest()
 
 
-def save(tables_dir, into):
+def save(tables_dir, into, only_row=None):
     saved = 0
     for row in sorted(os.listdir(tables_dir)):
+        if only_row and row != only_row:
+            continue
         row_json = load_json(os.path.join(tables_dir, row, "row.json"))
         if not row_json:
             continue
@@ -156,11 +158,13 @@ def main():
     parser.add_argument("--tables-dir", required=True)
     parser.add_argument("--into")
     parser.add_argument("--from", dest="source")
+    parser.add_argument("--row", help="save: only this row (default: every row of the folder)")
     args = parser.parse_args()
     if args.command == "save":
         if not args.into:
             parser.error("save needs --into")
-        print(f"tables_rows: kept {save(args.tables_dir, args.into)} (row, seed) units in {args.into}")
+        print(f"tables_rows: kept {save(args.tables_dir, args.into, args.row)} (row, seed) units in "
+              f"{args.into}")
     else:
         if not args.source:
             parser.error("restore needs --from")

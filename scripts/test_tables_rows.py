@@ -58,8 +58,13 @@ def problems():
         make_row(original, "ftncfm_5", {
             "101": {TASKS[0]: [True, False, True], TASKS[1]: [False, False, True], TASKS[2]: [False] * 3},
             "202": {TASKS[0]: [True] * 3, TASKS[1]: [True, False, False], TASKS[2]: [False, True, False]}})
+        make_row(original, "random_5", {"101": {TASKS[0]: [True] * 3}})
+        if save(original, os.path.join(tmp, "one_row"), only_row="random_5") != 1 or \
+                os.listdir(os.path.join(tmp, "one_row")) != ["random_5"]:
+            found.append("save --row kept other rows too")
+        shutil.rmtree(os.path.join(original, "random_5"))
         if save(original, kept) != 2:
-            return ["save did not keep 2 units"]
+            return found + ["save did not keep 2 units"]
         if restore(kept, fresh) != ["ftncfm_5:101", "ftncfm_5:202"]:
             found.append("restore did not restore both units")
         a, _ = summarize_row("ftncfm_5", os.path.join(original, "ftncfm_5"), {})

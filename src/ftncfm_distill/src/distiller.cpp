@@ -271,9 +271,14 @@ struct Distiller::Impl {
                     .narrow(0, 0, params.synthetic_batch)
               : at::arange(task.size(), at::TensorOptions(at::kLong));
       const at::Tensor device_rows = rows.to(device);
-      const at::Tensor images = task.images.index_select(0, device_rows).requires_grad_(true);
-      const at::Tensor states = task.states.index_select(0, device_rows).requires_grad_(true);
-      const at::Tensor actions = task.actions.index_select(0, device_rows).requires_grad_(true);
+      // A part left out of the synthesis (DistillParams::synthesize) gets no gradient at all, so
+      // the step leaves it at its init and no backward runs through it.
+      const at::Tensor images =
+          task.images.index_select(0, device_rows).requires_grad_(params.synthesize.images);
+      const at::Tensor states =
+          task.states.index_select(0, device_rows).requires_grad_(params.synthesize.states);
+      const at::Tensor actions =
+          task.actions.index_select(0, device_rows).requires_grad_(params.synthesize.actions);
       const at::Tensor synthetic_features = normalizeFeatures(
           rowFeatures(network, images, states, actions, task.task_index, synthetic_texts[k], rows));
       const at::Tensor task_loss =
@@ -308,11 +313,8 @@ struct Distiller::Impl {
     for (size_t k = 0; k < synthetic.size(); ++k) {
       const MinibatchGradients& batch = batches[k];
       const at::Tensor* grads[3] = {&batch.images, &batch.states, &batch.actions};
-      const bool synthesized[3] = {params.synthesize.images, params.synthesize.states,
-                                   params.synthesize.actions};
       for (size_t part = 0; part < 3; ++part) {
-        if (!grads[part]->defined()) continue;  // an input the network ignores
-        if (!synthesized[part]) continue;       // kept at its init (DistillParams::synthesize)
+        if (!grads[part]->defined()) continue;  // ignored by the network, or not synthesized
         RowAdamWOptions part_options = options;
         if (part == 0) {  // pixels stay in [0, 1]
           part_options.clamp_min = 0.0;
