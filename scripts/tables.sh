@@ -23,6 +23,10 @@
 #            row but the beta sweep (the lab's studies run on development; EPISODES then defaults
 #            to DEV_EPISODES)
 #   PHASE_BINS  episode phases of the phase_ftncfm rows (default 5; scripts/phase_balance.py)
+#   PIPELINE_INPUTS  a distill.launch output folder (make pipeline-time's data/pipeline_time/
+#            pipeline): its data set, guide, stage 1 (influence.json) and stage 2 (refined.json)
+#            are every row's inputs and its stages/*.json their seconds, so the rows measure what
+#            distill.launch makes; unset, the tables make their own (below)
 # The guide, stage 1 and stage 2 are the pipeline's defaults (seed 42, 10 % of the development
 # recipe's 16,000 steps), the inputs of scripts/contrast_validation.sh, made here when missing.
 set -eo pipefail
@@ -72,18 +76,33 @@ keep_units() {
     $([ "$1" = save ] && echo --into || echo --from) "$kept"
 }
 
+# The rows' inputs: a distill.launch run's, or the tables' own (made below by pipeline_inputs).
+if [ -n "${PIPELINE_INPUTS:-}" ]; then
+  inputs_dir="$PIPELINE_INPUTS"
+  CACHE="$inputs_dir/dataset.ftds" GUIDE="$inputs_dir/guide.ckpt"
+  INFLUENCE="$inputs_dir/influence.json" refined="$inputs_dir/refined.json"
+  for f in "$CACHE" "$GUIDE" "$INFLUENCE" "$refined" "$inputs_dir/stages/counterexamples.json"; do
+    [ -f "$f" ] || { echo "tables: PIPELINE_INPUTS=$inputs_dir has no $f (make pipeline-time makes it)" >&2; exit 2; }
+  done
+  report_inputs=(--guide-dir "$inputs_dir" --influence "$INFLUENCE" --stage2-dir "$inputs_dir"
+    --stages-dir "$inputs_dir/stages")
+else
+  CACHE="$data/benchmark.ftds" GUIDE="$data/guide/policy.ckpt"
+  INFLUENCE="$data/stage1/influence.json" refined="$data/stage2/refined.json"
+  report_inputs=(--guide-dir "$data/guide" --influence "$INFLUENCE" --stage2-dir "$data/stage2")
+fi
+
 report() {
   # The synthetic images beside their nearest real samples, per family, and how far they drifted.
   if [ -f "$out/ftncfm_5/coreset.ftds" ]; then
     "$bin/ftncfm_distill/ftncfm_coreset_montage" --manifest "$out/ftncfm_5/coreset/manifest.json" \
-      --coreset "$out/ftncfm_5/coreset.ftds" --dataset "$data/benchmark.ftds" \
+      --coreset "$out/ftncfm_5/coreset.ftds" --dataset "$CACHE" \
       --out "$root/docs/images/coreset_montage_ftncfm_5.png" >"$out/ftncfm_5/montage.json"
   fi
   /usr/bin/python3 "$root/scripts/tables_report.py" --tables-dir "$out" \
     --full "$root/docs/results/full_data.json" --json "$root/docs/results/tables.json" \
     --markdown "$root/docs/results.md" --images "$root/docs/images" --commit "$commit" \
-    --guide-dir "$data/guide" --influence "$data/stage1/influence.json" \
-    --stage2-dir "$data/stage2"
+    "${report_inputs[@]}"
 }
 if [ "${REPORT_ONLY:-0}" = 1 ]; then
   keep_units save
@@ -91,13 +110,16 @@ if [ "${REPORT_ONLY:-0}" = 1 ]; then
   exit 0
 fi
 
-pipeline_inputs "$data" "$bin" "$INPUT_THREADS" 42 16000
-refined="$data/stage2/refined.json"
-if fresh "$refined" "$CACHE" "$GUIDE" "$INFLUENCE"; then
-  log "stage 2: $refined is current"
+if [ -n "${PIPELINE_INPUTS:-}" ]; then
+  log "inputs: distill.launch's in $inputs_dir (guide, stage 1, stage 2)"
 else
-  log "stage 2 -> $refined"
-  run_stage2 "$bin" "$CACHE" "$GUIDE" "$INFLUENCE" "$data/stage2" "$INPUT_THREADS"
+  pipeline_inputs "$data" "$bin" "$INPUT_THREADS" 42 16000
+  if fresh "$refined" "$CACHE" "$GUIDE" "$INFLUENCE"; then
+    log "stage 2: $refined is current"
+  else
+    log "stage 2 -> $refined"
+    run_stage2 "$bin" "$CACHE" "$GUIDE" "$INFLUENCE" "$data/stage2" "$INPUT_THREADS"
+  fi
 fi
 
 keep_units restore

@@ -7,6 +7,10 @@ full-data row is the figure of record of docs/results/full_data.json (make basel
 
 Usage: tables_report.py --tables-dir DIR --full FULL_JSON --json OUT --markdown RESULTS_MD
          --images DIR --commit SHA --guide-dir DIR --influence JSON --stage2-dir DIR
+         [--stages-dir DIR]
+--stages-dir: the stage records of a distill.launch run (DIR/{guide,influence,counterexamples}.json,
+each with "seconds"), when its guide and stages 1-2 are the rows' inputs (tables.sh
+PIPELINE_INPUTS); otherwise the seconds come from the tables' own inputs.
 """
 import argparse
 import json
@@ -451,20 +455,31 @@ def plots(doc, images):
     plt.close(fig)
 
 
+def stage_seconds_of(args):
+    """The wall seconds of the shared inputs: a distill.launch run's stage records, or the tables'
+    own guide, stage 1 and stage 2 (scripts/pipeline_inputs.sh)."""
+    if args.stages_dir:
+        return {stage: (load_json(os.path.join(args.stages_dir, f"{stage}.json"), {}) or {}).get("seconds")
+                for stage in ("guide", "influence", "counterexamples")}
+    return {
+        "guide": (load_json(os.path.join(args.guide_dir, "result.json"), {}) or {}).get("seconds"),
+        "influence": (load_json(args.influence, {}) or {}).get("seconds"),
+        "counterexamples": (load_json(os.path.join(args.stage2_dir, "bench.json"), {}) or {}).get("seconds"),
+    }
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     for name in ("--tables-dir", "--full", "--json", "--markdown", "--images", "--commit",
                  "--guide-dir", "--influence", "--stage2-dir"):
         parser.add_argument(name, required=True)
+    parser.add_argument("--stages-dir", help="stage records of the distill.launch run whose guide "
+                        "and stages 1-2 the rows used (their seconds)")
     parser.add_argument("--allow-dropping-rows", action="store_true",
                         help="write even when rows of the existing --json have no units here")
     args = parser.parse_args()
 
-    stage_seconds = {
-        "guide": (load_json(os.path.join(args.guide_dir, "result.json"), {}) or {}).get("seconds"),
-        "influence": (load_json(args.influence, {}) or {}).get("seconds"),
-        "counterexamples": (load_json(os.path.join(args.stage2_dir, "bench.json"), {}) or {}).get("seconds"),
-    }
+    stage_seconds = stage_seconds_of(args)
     rows, eps = {}, {}
     order = list(ROW_LABELS) + [f"beta_{b}_5" for b in BETAS]
     present = sorted(os.listdir(args.tables_dir)) if os.path.isdir(args.tables_dir) else []
@@ -496,9 +511,13 @@ def main():
                                    if r["seed_range"] == "reporting"), 30),
         "timing_conditions": ("Coreset trainings ran two at a time on the 2-core machine (one torch "
                               "thread each), the full-data trainings of record three at a time; guide "
-                              "and stages 1-2 ran once with 2 threads and are shared by every row "
+                              "and stages 1-2 ran once " +
+                              ("in distill.launch, as its defaults run them, " if args.stages_dir
+                               else "with 2 threads ") +
+                              "and are shared by every row "
                               "that needs them (their seconds are counted in each such row)."),
         "inputs": {"guide": args.guide_dir, "influence": args.influence, "stage2": args.stage2_dir,
+                   "stages": args.stages_dir,
                    "dataset_id": (load_json(args.influence, {}) or {}).get("dataset_id")},
         "synthetic_images": load_json(os.path.join(args.tables_dir, "ftncfm_5", "montage.json")),
         "command": "make tables (scripts/tables.sh)",

@@ -89,6 +89,18 @@ def problems():
             found.append(f"random_5 comparison {test}, expected 6 pairs")
         elif (test["mcnemar"]["b"], test["mcnemar"]["c"]) != (5, 0):
             found.append(f"McNemar counts {test['mcnemar']}, expected b 5 c 0")
+        # distill.launch's stage records as the inputs' seconds (tables.sh PIPELINE_INPUTS).
+        stages = os.path.join(tmp, "stages")
+        os.makedirs(stages)
+        for stage, seconds in (("guide", 180.0), ("influence", 110.0), ("counterexamples", 190.0)):
+            with open(os.path.join(stages, f"{stage}.json"), "w") as f:
+                json.dump({"stage": stage, "seconds": seconds}, f)
+        run = subprocess.run(cmd + ["--stages-dir", stages, "--json", out + ".launch"],
+                             capture_output=True, text=True)
+        launch = json.load(open(out + ".launch")) if run.returncode == 0 else {}
+        if launch.get("rows", {}).get("ftncfm_5", {}).get("end_to_end_seconds") != 180 + 110 + 190 + 10 + 100:
+            found.append(f"--stages-dir: exit {run.returncode}, ftncfm_5 end to end "
+                         f"{launch.get('rows', {}).get('ftncfm_5', {}).get('end_to_end_seconds')}, expected 590")
         # The rerun check: the same folder as its own rerun is within tolerance; a rerun whose
         # seed 101 lost one more episode (0.5 -> 0.333) is not, and says so with exit 1.
         check = [sys.executable, os.path.join(here, "tables_rerun_check.py"), "--tables", out,
