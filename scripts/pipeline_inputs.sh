@@ -1,6 +1,8 @@
 # The inputs every stage-2 and coreset study starts from, made the way the pipeline makes them and
 # kept when current: the benchmark bags, their cache, the guide model (10 % of the full-data
-# recipe's steps) and stage 1's influence results. Sourced by contrast_validation.sh and tables.sh:
+# recipe's steps, with that recipe and one thread, as distill.launch's train_node trains it: the
+# same checkpoint, byte for byte, under scripts/pinned_kernels.sh) and stage 1's influence results.
+# Sourced by contrast_validation.sh and tables.sh:
 #   source scripts/pipeline_inputs.sh
 #   pipeline_inputs DATA_DIR BIN_DIR THREADS SEED STANDARD_STEPS
 # sets CACHE, GUIDE and INFLUENCE (paths under DATA_DIR) and logs through the caller's log().
@@ -32,17 +34,25 @@ pipeline_inputs() {
   local guide_dir="$data/guide"
   GUIDE="$guide_dir/policy.ckpt"
   mkdir -p "$guide_dir"
-  if fresh "$GUIDE" "$CACHE"; then
+  # The guide's settings, kept beside it: a guide made with other settings (before session 18 the
+  # command's own defaults, batch 256 and lr 1e-4) is not current.
+  # shellcheck source=train_recipe.sh
+  source "$root/scripts/train_recipe.sh"
+  recipe_args
+  local guide_args=("${RECIPE_ARGS[@]}" --threads "${GUIDE_THREADS:-1}" --seed "$seed"
+    --guide-of "$standard_steps" --guide-fraction 0.10)
+  if fresh "$GUIDE" "$CACHE" && [ "$(cat "$guide_dir/settings.txt" 2>/dev/null)" = "${guide_args[*]}" ]; then
     log "inputs 3/4: guide: $GUIDE is current"
   else
     log "inputs 3/4: guide: 10 % of $standard_steps steps (seed $seed) -> $GUIDE"
     local resume=()
     [ -f "$guide_dir/state.ckpt" ] && [ "$guide_dir/state.ckpt" -nt "$CACHE" ] &&
+      [ "$(cat "$guide_dir/settings.txt" 2>/dev/null)" = "${guide_args[*]}" ] &&
       resume=(--resume "$guide_dir/state.ckpt")
-    "$bin/ftncfm_models/ftncfm_train" --data "$CACHE" --threads "$threads" --seed "$seed" \
-      --guide-of "$standard_steps" --guide-fraction 0.10 --out "$GUIDE" \
-      --state "$guide_dir/state.ckpt" --result "$guide_dir/result.json" "${resume[@]}" \
-      >>"$guide_dir/train.log" 2>&1
+    echo "${guide_args[*]}" >"$guide_dir/settings.txt"
+    "$bin/ftncfm_models/ftncfm_train" --data "$CACHE" "${guide_args[@]}" --out "$GUIDE" \
+      --state "$guide_dir/state.ckpt" --checkpoint-every 200 --result "$guide_dir/result.json" \
+      "${resume[@]}" >>"$guide_dir/train.log" 2>&1
   fi
 
   INFLUENCE="$data/stage1/influence.json"
