@@ -3,7 +3,7 @@
 summarized the way the tables are (scripts/tables_report.py: every figure recomputed from the
 per-episode JSONL) with the tables' tests of one row against others, into one JSON for
 docs/results/lab/ (docs/lab-log.md cites it).
-Usage: lab_rows_report.py --dir DIR --reference ROW --against ROW[,ROW...] --json OUT
+Usage: lab_rows_report.py --dir DIR --reference ROW[,ROW...] --against ROW[,ROW...] --json OUT
          --what TEXT [--commit SHA] [--against-json LAB.json ...]
 --against-json: rows of an earlier lab JSON, for rows whose data/ is gone: their per-seed task
 rates, and their episodes where the JSON kept them (per seed "outcomes", kept since session 17),
@@ -51,7 +51,11 @@ def main():
                     eps[name] = {seed: episodes_from_outcomes(v["outcomes"])
                                  for seed, v in row["per_seed"].items() if "outcomes" in v}
     others = tuple(args.against.split(","))
-    tests = comparisons(rows, eps, args.reference, others)
+    references = args.reference.split(",")
+    # One reference: its tests against each other row; several (one study's rows, each against
+    # the same others): the tests per reference.
+    by_reference = {ref: comparisons(rows, eps, ref, others) for ref in references}
+    tests = by_reference[references[0]]
     commit = args.commit or subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True,
                                            text=True).stdout.strip()
     doc = {
@@ -61,21 +65,25 @@ def main():
                                                 "episodes", "outcomes") if k in v}
                          for s, v in r["per_seed"].items()}}
                  for n, r in rows.items()},
-        "tests": tests,
         "rows_from_earlier_json": kept_from,
     }
+    if len(references) == 1:
+        doc["tests"] = tests
+    else:
+        doc["tests_by_reference"] = by_reference
     with open(args.json + ".tmp", "w") as f:
         json.dump(doc, f, indent=1, sort_keys=True)
         f.write("\n")
     os.replace(args.json + ".tmp", args.json)
+    def brief(t):
+        return {"t": round(t["t"], 2), "p": round(t["p"], 4),
+                "seed_sign": [t["seed_sign"]["wins"], t["seed_sign"]["losses"],
+                              round(t["seed_sign"]["p"], 4)],
+                "mcnemar": ([t["mcnemar"].get("b"), t["mcnemar"].get("c"), round(t["mcnemar"]["p"], 4)]
+                            if t["mcnemar"] else None)}
     print(json.dumps({"rows": {n: [round(v, 3) for v in r["seeds"].values()] for n, r in rows.items()},
-                      "tests": {n: {"t": round(t["t"], 2), "p": round(t["p"], 4),
-                                  "seed_sign": [t["seed_sign"]["wins"], t["seed_sign"]["losses"],
-                                                round(t["seed_sign"]["p"], 4)],
-                                    "mcnemar": ([t["mcnemar"].get("b"), t["mcnemar"].get("c"),
-                                                 round(t["mcnemar"]["p"], 4)]
-                                                if t["mcnemar"] else None)}
-                                for n, t in tests.items()}}))
+                      "tests": {ref: {n: brief(t) for n, t in ref_tests.items()}
+                                for ref, ref_tests in by_reference.items()}}))
 
 
 if __name__ == "__main__":

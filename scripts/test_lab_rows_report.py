@@ -17,9 +17,9 @@ from junit import report_check  # noqa: E402
 from test_tables_report import TASKS, make_row  # noqa: E402
 
 
-def report(lab, out, *extra):
+def report(lab, out, *extra, reference="phrased_5"):
     cmd = [sys.executable, os.path.join(here, "lab_rows_report.py"), "--dir", lab, "--reference",
-           "phrased_5", "--against", "init_5", "--json", out, "--what", "test", "--commit", "test",
+           reference, "--against", "init_5", "--json", out, "--what", "test", "--commit", "test",
            *extra]
     run = subprocess.run(cmd, capture_output=True, text=True)
     if run.returncode != 0:
@@ -48,6 +48,22 @@ def problems():
         counts = (test.get("mcnemar") or {}).get("b"), (test.get("mcnemar") or {}).get("c")
         if counts != (5, 1):
             found.append(f"McNemar counts with both rows here {counts}, expected (5, 1)")
+
+        # Two references (one study's two rows), each against the same row: the tests per
+        # reference, the first one's equal to its test alone.
+        make_row(lab, "labels_5", "ftncfm", {
+            "5": {TASKS[0]: [False, False], TASKS[1]: [False, False], TASKS[2]: [False, True]},
+            "17": {TASKS[0]: [True, True], TASKS[1]: [False, False], TASKS[2]: [False, False]}})
+        both = report(lab, os.path.join(tmp, "both.json"), reference="phrased_5,labels_5")
+        by_ref = both.get("tests_by_reference", {})
+        labels = by_ref.get("labels_5", {}).get("init_5", {}).get("mcnemar") or {}
+        if by_ref.get("phrased_5", {}).get("init_5") != test or "tests" in both:
+            found.append(f"two references: phrased_5's tests {by_ref.get('phrased_5')} differ from "
+                         f"its own {test}, or a single 'tests' was written")
+        elif (labels.get("b"), labels.get("c")) != (0, 1):
+            # labels_5 loses seed 5's reach episode 0 where init_5 won it.
+            found.append(f"labels_5 against init_5 McNemar {labels}, expected b 0 c 1")
+        shutil.rmtree(os.path.join(lab, "labels_5"))
 
         # init_5's data/ is gone: the same tests from the first JSON's kept rows.
         shutil.rmtree(os.path.join(lab, "init_5"))
