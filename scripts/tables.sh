@@ -23,6 +23,9 @@
 #            row but the beta sweep (the lab's studies run on development; EPISODES then defaults
 #            to DEV_EPISODES)
 #   PHASE_BINS  episode phases of the phase_ftncfm rows (default 5; scripts/phase_balance.py)
+#   NCFM_ARGS   more ftncfm_distill flags for every NCFM-path row (ftncfm, no_contrast,
+#            random_weights, uniform_ncfm, phase, beta), e.g. "--synthesize-actions false"; a row's
+#            coreset is made once: delete its folder when these change
 #   PIPELINE_INPUTS  a distill.launch output folder (make pipeline-time's data/pipeline_time/
 #            pipeline): its data set, guide, stage 1 (influence.json) and stage 2 (refined.json)
 #            are every row's inputs and its stages/*.json their seconds, so the rows measure what
@@ -158,6 +161,8 @@ row_settings() {
       ;;
     *) echo "unknown row '$name'" >&2; return 2 ;;
   esac
+  # The synthesis settings every NCFM-path coreset shares (e.g. --synthesize-actions false).
+  case "$METHOD" in ftncfm | random_weights | uniform_ncfm) DISTILL_ARGS="$DISTILL_ARGS ${NCFM_ARGS:-}" ;; esac
 }
 
 # The units of work: the central comparison (FT-NCFM, random and top-k at 5 %) first, then the
