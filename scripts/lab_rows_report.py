@@ -55,7 +55,6 @@ def main():
     # One reference: its tests against each other row; several (one study's rows, each against
     # the same others): the tests per reference.
     by_reference = {ref: comparisons(rows, eps, ref, others) for ref in references}
-    tests = by_reference[references[0]]
     commit = args.commit or subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True,
                                            text=True).stdout.strip()
     doc = {
@@ -68,7 +67,7 @@ def main():
         "rows_from_earlier_json": kept_from,
     }
     if len(references) == 1:
-        doc["tests"] = tests
+        doc["tests"] = by_reference[references[0]]
     else:
         doc["tests_by_reference"] = by_reference
     with open(args.json + ".tmp", "w") as f:

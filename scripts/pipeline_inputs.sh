@@ -41,13 +41,14 @@ pipeline_inputs() {
   recipe_args
   local guide_args=("${RECIPE_ARGS[@]}" --threads "${GUIDE_THREADS:-1}" --seed "$seed"
     --guide-of "$standard_steps" --guide-fraction 0.10)
-  if fresh "$GUIDE" "$CACHE" && [ "$(cat "$guide_dir/settings.txt" 2>/dev/null)" = "${guide_args[*]}" ]; then
+  local same_settings=false
+  [ "$(cat "$guide_dir/settings.txt" 2>/dev/null)" = "${guide_args[*]}" ] && same_settings=true
+  if fresh "$GUIDE" "$CACHE" && $same_settings; then
     log "inputs 3/4: guide: $GUIDE is current"
   else
     log "inputs 3/4: guide: 10 % of $standard_steps steps (seed $seed) -> $GUIDE"
     local resume=()
-    [ -f "$guide_dir/state.ckpt" ] && [ "$guide_dir/state.ckpt" -nt "$CACHE" ] &&
-      [ "$(cat "$guide_dir/settings.txt" 2>/dev/null)" = "${guide_args[*]}" ] &&
+    $same_settings && [ -f "$guide_dir/state.ckpt" ] && [ "$guide_dir/state.ckpt" -nt "$CACHE" ] &&
       resume=(--resume "$guide_dir/state.ckpt")
     echo "${guide_args[*]}" >"$guide_dir/settings.txt"
     "$bin/ftncfm_models/ftncfm_train" --data "$CACHE" "${guide_args[@]}" --out "$GUIDE" \

@@ -95,8 +95,9 @@ def problems():
         for stage, seconds in (("guide", 180.0), ("influence", 110.0), ("counterexamples", 190.0)):
             with open(os.path.join(stages, f"{stage}.json"), "w") as f:
                 json.dump({"stage": stage, "seconds": seconds}, f)
-        run = subprocess.run(cmd + ["--stages-dir", stages, "--json", out + ".launch"],
-                             capture_output=True, text=True)
+        launch_cmd = list(cmd)
+        launch_cmd[launch_cmd.index("--json") + 1] = out + ".launch"
+        run = subprocess.run(launch_cmd + ["--stages-dir", stages], capture_output=True, text=True)
         launch = json.load(open(out + ".launch")) if run.returncode == 0 else {}
         if launch.get("rows", {}).get("ftncfm_5", {}).get("end_to_end_seconds") != 180 + 110 + 190 + 10 + 100:
             found.append(f"--stages-dir: exit {run.returncode}, ftncfm_5 end to end "
