@@ -226,25 +226,27 @@ def goals(full, rows, tests):
     if not full:
         return out
 
-    def add(name, target, value, met):
-        out[name] = {"target": target, "value": value, "met": met}
+    def add(name, target, value, met, used):
+        # incomplete_rows: rows of the goal that still lack reporting seeds (make tables resumes).
+        out[name] = {"target": target, "value": value, "met": met,
+                     "incomplete_rows": [r for r in used if rows[r].get("seeds_missing")]}
 
     if "ftncfm_5" in rows:
         v = rows["ftncfm_5"]["mean"] / full["mean"]
-        add("ftncfm_5_vs_full", ">= 0.90", v, v >= 0.90)
+        add("ftncfm_5_vs_full", ">= 0.90", v, v >= 0.90, ["ftncfm_5"])
     if "ftncfm_1" in rows:
         v = rows["ftncfm_1"]["mean"] / full["mean"]
-        add("ftncfm_1_vs_full", ">= 0.65", v, v >= 0.65)
+        add("ftncfm_1_vs_full", ">= 0.65", v, v >= 0.65, ["ftncfm_1"])
     for other in ("random_5", "topk_5"):
         if other in tests:
             margin = rows["ftncfm_5"]["mean"] - rows[other]["mean"]
             seed_std = max(rows["ftncfm_5"]["std"], rows[other]["std"])
             add(f"ftncfm_5_above_{other}", "difference > seed std and p < 0.05",
                 {"difference": margin, "seed_std": seed_std, "p": tests[other]["p"]},
-                margin > seed_std and tests[other]["p"] < 0.05)
+                margin > seed_std and tests[other]["p"] < 0.05, ["ftncfm_5", other])
     if "ftncfm_5" in rows and rows["ftncfm_5"]["end_to_end_seconds"] and full.get("train_seconds"):
         v = rows["ftncfm_5"]["end_to_end_seconds"] / full["train_seconds"]
-        add("ftncfm_5_end_to_end_vs_full_train", "<= 0.20", v, v <= 0.20)
+        add("ftncfm_5_end_to_end_vs_full_train", "<= 0.20", v, v <= 0.20, ["ftncfm_5"])
     return out
 
 
@@ -339,7 +341,10 @@ def markdown(doc):
         value = g["value"]
         shown = (", ".join(f"{k} {v:.3g}" for k, v in value.items()) if isinstance(value, dict)
                  else f"{value:.3f}")
-        lines.append(f"| {name} | {g['target']} | {shown} | {'yes' if g['met'] else '**no**'} |")
+        met = "yes" if g["met"] else "**no**"
+        if g.get("incomplete_rows"):
+            met += f" (so far: {', '.join(g['incomplete_rows'])} not complete)"
+        lines.append(f"| {name} | {g['target']} | {shown} | {met} |")
     images = doc.get("synthetic_images")
     if images:
         lines += ["", "### The synthetic images of `ftncfm_5`", "",
@@ -369,6 +374,8 @@ def row_line(name, r, with_ratio=True):
     if not r:
         return f"| {label} |{ratio} not run yet |" + " |" * 4
     seeds = ", ".join(f"{s}: {v:.3f}" for s, v in r["seeds"].items())
+    if r.get("seeds_missing"):
+        seeds += f"; not run yet: {', '.join(r['seeds_missing'])}"
     return (f"| {label} |{ratio} " + " | ".join(fmt(r["families"].get(f)) for f in FAMILIES) +
             f" | **{r['mean']:.3f} ± {r['std']:.3f}** | {seeds} |")
 
@@ -501,12 +508,17 @@ def main():
                  "--allow-dropping-rows to write the tables without them.")
     full = full_row(args.full)
     tests = comparisons(rows, eps)
-    reporting = [s for r in rows.values() if r["seed_range"] == "reporting" for s in r["seeds"]]
+    reporting = sorted({s for r in rows.values() if r["seed_range"] == "reporting" for s in r["seeds"]})
+    # A row still running (make tables resumes it) is reported with the seeds it has, and says
+    # which it lacks, so a partial mean is never read as the row's.
+    for r in rows.values():
+        r["seeds_missing"] = ([s for s in reporting if s not in r["seeds"]]
+                              if r["seed_range"] == "reporting" else [])
     doc = {
         "full": full, "rows": rows, "ttests": tests,
         "goals": goals(full, rows, tests),
         "stage_seconds": stage_seconds,
-        "reporting_seeds": sorted(set(reporting)) or ["101", "202", "303"],
+        "reporting_seeds": reporting or ["101", "202", "303"],
         "episodes_per_task": next((r["episodes_per_task"] for r in rows.values()
                                    if r["seed_range"] == "reporting"), 30),
         "timing_conditions": ("Coreset trainings ran two at a time on the 2-core machine (one torch "

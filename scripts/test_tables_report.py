@@ -47,6 +47,9 @@ def problems():
         make_row(tables, "random_5", "random", {
             "101": {TASKS[0]: [True, False], TASKS[1]: [False, False], TASKS[2]: [False, False]},
             "202": {TASKS[0]: [True, True], TASKS[1]: [False, False], TASKS[2]: [False, False]}})
+        # A row still running: one of the two reporting seeds done.
+        make_row(tables, "ftncfm_1", "ftncfm", {
+            "101": {TASKS[0]: [True, False], TASKS[1]: [False, False], TASKS[2]: [False, False]}})
         for name, doc in (("guide/result.json", {"seconds": 600.0}), ("influence.json", {"seconds": 300.0}),
                           ("stage2/bench.json", {"seconds": 500.0}),
                           ("full_data.json", {"mean": 0.8, "std": 0.1, "train_seconds": 3000.0,
@@ -84,6 +87,16 @@ def problems():
         if kept.get("first_eval_seed") != 2000000000 or kept.get("by_task", {}).get(TASKS[1]) != "10" \
                 or "eval_seeds" in kept:
             found.append(f"ftncfm_5 seed 101 outcomes {kept}, expected {TASKS[1]}: '10' from 2000000000")
+        # The partial row says which seeds it lacks, in the JSON, its goal and the markdown.
+        if doc["rows"]["ftncfm_1"].get("seeds_missing") != ["202"] or ft.get("seeds_missing") != []:
+            found.append(f"seeds_missing: ftncfm_1 {doc['rows']['ftncfm_1'].get('seeds_missing')}, "
+                         f"ftncfm_5 {ft.get('seeds_missing')}; expected ['202'] and []")
+        if doc["goals"].get("ftncfm_1_vs_full", {}).get("incomplete_rows") != ["ftncfm_1"] or \
+                doc["goals"].get("ftncfm_5_vs_full", {}).get("incomplete_rows") != []:
+            found.append(f"goals' incomplete_rows: {doc['goals']}")
+        with open(md) as f:
+            if "101: 0.167; not run yet: 202" not in f.read():
+                found.append("results.md: the partial ftncfm_1 row does not name its missing seed")
         test = doc["ttests"].get("random_5")
         if not test or test["pairs"] != 6:
             found.append(f"random_5 comparison {test}, expected 6 pairs")
